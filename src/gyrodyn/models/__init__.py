@@ -1,0 +1,1 @@
+"""Instrument models, one module per instrument."""

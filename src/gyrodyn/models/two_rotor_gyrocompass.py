@@ -1,0 +1,570 @@
+"""Two-rotor gyrocompass on a manoeuvring ship (Koshlyakov 1959).
+
+State and forms
+---------------
+``form="full"``: equations (1.2) of perturbed motion, exact for any parameters, written in
+the variables ``y = (V alpha, beta, gamma, 2B sin(eps0) delta)`` so that no derivative of
+V(t) or eps0(t) is needed (the system integrated is in ``z = (y1 / (R u cos phi0), beta,
+gamma, y4 / (2B sin phi0))``, the scaling of (2.1) at the initial latitude)::
+
+    y1' = g beta + (g / Pl) Omega y4
+    beta' = -y1 / R + Omega gamma
+    gamma' = -Omega beta - s / (2B sin eps0)^2 y4
+    y4' = Pl gamma - (Pl / g) Omega y1
+
+with cos(eps0) = Pl V / (2Bg) (1.1) and Omega(t) of (1.3).
+
+``form="exact"``: the transformed equations (2.3) in ``x = (x1, x2, x3, x4)`` of (2.1),
+exact when the tuning (2.2) ``2Bg = Pl R u`` holds, with p^2(t) from (2.4), (3.4) and
+Omega(t) from (3.5)/(4.2). The printed (2.3) has ``tg(phi)`` in the x4-equation; the
+derivation from (1.2), as well as (3.7) and (4.5), give ``ctg(phi)``, which is used.
+
+``form="simplified"``: the high-latitude form (4.5): p constant with sin(eps0) = sin(phi)
+(4.4) and Omega = a_N / (R u cos(phi)) (4.3), i.e. ``-mu omega sin(omega t)`` on the
+circulation started North.
+
+Hamiltonian structure
+---------------------
+For every Omega(t) and p(t) the matrices of both (1.2) and (2.3) satisfy
+``A^T J + J A = 0`` with the constant ``J`` of :func:`symplectic_form_tuned` /
+:func:`symplectic_form_full`, so M^T J M = J and the characteristic equation of the
+monodromy matrix is reciprocal for every periodic manoeuvre, not only for the even
+coefficients of sect. 3.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from gyrodyn.constants.earth import EARTH, Earth
+from gyrodyn.errors import ApproximationWarning, InputError, TuningWarning
+from gyrodyn.scenarios.kinematics import (
+    absolute_speed_m_s,
+    darboux_rate_rad_s,
+    simplified_darboux_rate_rad_s,
+)
+from gyrodyn.scenarios.ship import Maneuver, SteadyTurn
+from gyrodyn.stability.floquet import LinearPeriodicSystem
+from gyrodyn.stability.linear import biquadratic_expm, biquadratic_roots, biquadratic_stable
+
+__all__ = [
+    "FirstApproximation",
+    "Form",
+    "HighLatitudeCompass",
+    "TwoRotorGyrocompass",
+    "characteristic_coefficients_constant",
+    "critical_speed_m_s",
+    "energy_weights",
+    "full_matrix",
+    "symplectic_form_full",
+    "symplectic_form_tuned",
+    "tuned_matrix",
+    "two_rotor_system",
+]
+
+Form = Literal["simplified", "exact", "full"]
+GRAM_FORCE_CM_N_M = 9.80665e-5  # 1 gf cm in N m
+_TUNING_TOLERANCE = 1e-6
+_MU_LIMIT = 0.3
+
+
+def _positive(value: ArrayLike, parameter: str, unit: str) -> NDArray:
+    arr = np.asarray(value, dtype=float)
+    if np.any(~np.isfinite(arr) | (arr <= 0)):
+        raise InputError(parameter, f"got {arr.ravel()[np.argmin(arr.ravel())]!r} {unit}", f"> 0 {unit}")
+    return arr
+
+
+@dataclass(frozen=True)
+class TwoRotorGyrocompass:
+    """Parameters of a two-rotor gyrocompass (SI; arrays broadcast as parameter points).
+
+    Parameters
+    ----------
+    pendulous_moment_N_m : float or ndarray
+        Pendulous moment Pl of the gyrosphere (N m).
+    spring_stiffness_N_m : float or ndarray
+        Slope s of the restoring torque of the spring link, M = s delta (0.2) (N m / rad).
+    spin_momentum_N_m_s : float or ndarray
+        2B, the sum of the rotors' angular momenta (N m s).
+    earth : Earth
+    """
+
+    pendulous_moment_N_m: ArrayLike
+    spring_stiffness_N_m: ArrayLike
+    spin_momentum_N_m_s: ArrayLike
+    earth: Earth = EARTH
+
+    def __post_init__(self) -> None:
+        _positive(self.pendulous_moment_N_m, "Pl (pendulous moment)", "N m")
+        _positive(self.spring_stiffness_N_m, "s (spring stiffness)", "N m/rad")
+        _positive(self.spin_momentum_N_m_s, "2B (angular momentum of both rotors)", "N m s")
+
+    @classmethod
+    def koshlyakov1959(cls, earth: Earth = EARTH) -> TwoRotorGyrocompass:
+        """The compass of Koshlyakov 1959, sect. 4: Pl = 4550 g cm, s = 200 g cm,
+        2B = 21e4 g cm s (gram-force)."""
+        return cls(4550 * GRAM_FORCE_CM_N_M, 200 * GRAM_FORCE_CM_N_M, 21e4 * GRAM_FORCE_CM_N_M, earth)
+
+    @property
+    def tuning_ratio(self) -> NDArray:
+        """kappa = 2Bg / (Pl R u); the tuning condition (2.2) is kappa = 1."""
+        e = self.earth
+        return (
+            np.asarray(self.spin_momentum_N_m_s) * e.gravity_m_s2
+            / (np.asarray(self.pendulous_moment_N_m) * e.equatorial_speed_m_s)
+        )
+
+    def cos_eps0(self, absolute_speed: ArrayLike) -> NDArray:
+        """cos(eps0) = Pl V / (2Bg), eq. (1.1)."""
+        return (
+            np.asarray(self.pendulous_moment_N_m) * np.asarray(absolute_speed)
+            / (np.asarray(self.spin_momentum_N_m_s) * self.earth.gravity_m_s2)
+        )
+
+    def p2(self, sin2_eps0: ArrayLike) -> NDArray:
+        """p^2 = Pl s / (2B sin eps0)^2 (s^-2), eq. (2.4)."""
+        return (
+            np.asarray(self.pendulous_moment_N_m) * np.asarray(self.spring_stiffness_N_m)
+            / (np.asarray(self.spin_momentum_N_m_s) ** 2 * np.asarray(sin2_eps0))
+        )
+
+    def schuler_tuned_stiffness(self, latitude_rad: ArrayLike) -> NDArray:
+        """The spring slope s that makes p = nu at sin(eps0) = sin(phi) (sect. 6), N m/rad.
+
+        ``s = nu^2 (2B sin(phi))^2 / Pl``.
+        """
+        return (
+            self.earth.schuler_frequency_sq
+            * (np.asarray(self.spin_momentum_N_m_s) * np.sin(latitude_rad)) ** 2
+            / np.asarray(self.pendulous_moment_N_m)
+        )
+
+    def with_stiffness(self, spring_stiffness_N_m: ArrayLike) -> TwoRotorGyrocompass:
+        return TwoRotorGyrocompass(
+            self.pendulous_moment_N_m, spring_stiffness_N_m, self.spin_momentum_N_m_s, self.earth
+        )
+
+
+# --- coefficient matrices ----------------------------------------------------------------
+
+
+def omega_coupling(latitude_rad: ArrayLike) -> NDArray:
+    """G = dA/dOmega of the transformed system (2.3), shape (..., 4, 4)."""
+    phi = np.asarray(latitude_rad, dtype=float)
+    G = np.zeros((*phi.shape, 4, 4))
+    G[..., 0, 3] = np.tan(phi)
+    G[..., 1, 2] = 1.0
+    G[..., 2, 1] = -1.0
+    G[..., 3, 0] = -1.0 / np.tan(phi)
+    return G
+
+
+def tuned_matrix(
+    latitude_rad: ArrayLike, earth_rate_rad_s: float, nu2: ArrayLike, p2: ArrayLike, Omega: ArrayLike
+) -> NDArray:
+    """Coefficient matrix of (2.3) (and (4.5)), ``x' = A x``, shape (..., 4, 4).
+
+    Rows: ``x1' = nu^2/(u cos phi) x2 + Omega tg(phi) x4``,
+    ``x2' = -u cos(phi) x1 + Omega x3``, ``x3' = -Omega x2 - (p^2/nu^2) u sin(phi) x4``,
+    ``x4' = nu^2/(u sin phi) x3 - Omega ctg(phi) x1``.
+    """
+    phi = np.asarray(latitude_rad, dtype=float)
+    nu2, p2, Omega = (np.asarray(a, dtype=float) for a in (nu2, p2, Omega))
+    u = earth_rate_rad_s
+    shape = np.broadcast_shapes(phi.shape, nu2.shape, p2.shape, Omega.shape)
+    c, s = np.cos(phi), np.sin(phi)
+    A = np.zeros((*shape, 4, 4))
+    A[..., 0, 1] = nu2 / (u * c)
+    A[..., 0, 3] = Omega * s / c
+    A[..., 1, 0] = -u * c
+    A[..., 1, 2] = Omega
+    A[..., 2, 1] = -Omega
+    A[..., 2, 3] = -p2 / nu2 * u * s
+    A[..., 3, 0] = -Omega * c / s
+    A[..., 3, 2] = nu2 / (u * s)
+    return A
+
+
+def full_matrix(compass: TwoRotorGyrocompass, sin2_eps0: ArrayLike, Omega: ArrayLike) -> NDArray:
+    """Coefficient matrix of (1.2) in ``y = (V alpha, beta, gamma, 2B sin(eps0) delta)``."""
+    e = compass.earth
+    Pl = np.asarray(compass.pendulous_moment_N_m, dtype=float)
+    k = np.asarray(compass.spring_stiffness_N_m) / (
+        np.asarray(compass.spin_momentum_N_m_s) ** 2 * np.asarray(sin2_eps0)
+    )
+    Omega = np.asarray(Omega, dtype=float)
+    shape = np.broadcast_shapes(Pl.shape, k.shape, Omega.shape)
+    g, R = e.gravity_m_s2, e.radius_m
+    A = np.zeros((*shape, 4, 4))
+    A[..., 0, 1] = g
+    A[..., 0, 3] = g / Pl * Omega
+    A[..., 1, 0] = -1.0 / R
+    A[..., 1, 2] = Omega
+    A[..., 2, 1] = -Omega
+    A[..., 2, 3] = -k
+    A[..., 3, 0] = -Pl / g * Omega
+    A[..., 3, 2] = Pl
+    return A
+
+
+def symplectic_form_tuned(latitude_rad: ArrayLike) -> NDArray:
+    """J with ``A^T J + J A = 0`` for every matrix of (2.3): J = [[0,1],[-1,0]] (+) tg(phi) [[0,-1],[1,0]]."""
+    phi = np.asarray(latitude_rad, dtype=float)
+    J = np.zeros((*phi.shape, 4, 4))
+    J[..., 0, 1], J[..., 1, 0] = 1.0, -1.0
+    J[..., 2, 3], J[..., 3, 2] = -np.tan(phi), np.tan(phi)
+    return J
+
+
+def symplectic_form_full(compass: TwoRotorGyrocompass) -> NDArray:
+    """J with ``A^T J + J A = 0`` for every matrix of (1.2): J = [[0,1],[-1,0]] (+) (g/Pl) [[0,-1],[1,0]]."""
+    r = compass.earth.gravity_m_s2 / np.asarray(compass.pendulous_moment_N_m, dtype=float)
+    J = np.zeros((*r.shape, 4, 4))
+    J[..., 0, 1], J[..., 1, 0] = 1.0, -1.0
+    J[..., 2, 3], J[..., 3, 2] = -r, r
+    return J
+
+
+def energy_weights(latitude_rad: ArrayLike, earth_rate_rad_s: float, nu2: ArrayLike, p2: ArrayLike) -> NDArray:
+    """Diagonal W, shape (..., 4), in whose norm the Omega = 0 motion of (2.3) is a rotation.
+
+    ``||W x||^2`` is proportional to the energy of the two free oscillators (frequencies nu
+    and p) of sect. 2, so an amplification > 1 in this norm is a genuine swing-up, not a
+    change of units between the coordinates.
+    """
+    phi = np.asarray(latitude_rad, dtype=float)
+    nu2, p2 = np.asarray(nu2, dtype=float), np.asarray(p2, dtype=float)
+    u = earth_rate_rad_s
+    c, s = np.cos(phi), np.sin(phi)
+    nu = np.sqrt(nu2)
+    return np.stack(
+        np.broadcast_arrays(np.sqrt(u * c), nu / np.sqrt(u * c), nu / np.sqrt(u * s), np.sqrt(p2 * u * s) / nu),
+        axis=-1,
+    )
+
+
+def characteristic_coefficients_constant(p2: ArrayLike, nu2: ArrayLike, Omega2: ArrayLike) -> tuple[NDArray, NDArray]:
+    """b and c of ``lambda^4 + b lambda^2 + c = 0`` for constant Omega and p, eq. (2.5).
+
+    ``b = p^2 + nu^2 + 2 Omega^2``, ``c = (Omega^2 - p^2)(Omega^2 - nu^2)``.
+    """
+    p2, nu2, Omega2 = (np.asarray(a, dtype=float) for a in (p2, nu2, Omega2))
+    return p2 + nu2 + 2 * Omega2, (Omega2 - p2) * (Omega2 - nu2)
+
+
+def critical_speed_m_s(period_s: ArrayLike, latitude_rad: ArrayLike, earth: Earth = EARTH) -> NDArray:
+    """Ship speed above which Omega0 > nu on a circulation of period T, eq. (4.12).
+
+    ``v > (pi/2) (T / T0) R u cos(phi)`` with T0 the Schuler period.
+    """
+    return (
+        math.pi / 2 * np.asarray(period_s) / earth.schuler_period_s
+        * earth.equatorial_speed_m_s * np.cos(latitude_rad)
+    )
+
+
+# --- the high-latitude form (4.5) and its first approximation ------------------------------
+
+
+@dataclass(frozen=True)
+class FirstApproximation:
+    """Koshlyakov's first approximation (sect. 4): Omega = -Omega0 on (0, pi/omega) and
+    +Omega0 on (pi/omega, 2 pi/omega), eqs. (4.7)-(4.16).
+
+    Attributes
+    ----------
+    Omega0 : ndarray
+        (2/pi) mu omega (rad/s), eq. (4.8).
+    lam2 : ndarray, shape (..., 2)
+        The two roots lambda^2 of (4.10); ``m^2`` and ``-q^2`` inside the band (4.11).
+    m, q : ndarray
+        Roots (4.13) ``lambda = +-m, +-qi`` (m = nan outside the band (4.11)).
+    first_half, second_half : ndarray, shape (..., 4, 4)
+        exp(A(-Omega0) pi/omega) and exp(A(+Omega0) pi/omega), by the closed form (4.14).
+    monodromy : ndarray, shape (..., 4, 4)
+        ``second_half @ first_half``, the matrix (4.16).
+    in_band : ndarray of bool
+        (4.11): nu^2 < Omega0^2 < p^2, where (4.10) has a positive root m.
+    """
+
+    Omega0: NDArray
+    lam2: NDArray
+    m: NDArray
+    q: NDArray
+    first_half: NDArray
+    second_half: NDArray
+    monodromy: NDArray
+    in_band: NDArray
+
+
+@dataclass(frozen=True)
+class HighLatitudeCompass:
+    """The simplified system (4.5) on a circulation started North, from its own parameters.
+
+    ``x' = A(t) x`` with ``A(t) = tuned_matrix(phi, u, nu^2, p^2, -mu omega sin(omega t))``.
+
+    Parameters
+    ----------
+    latitude_rad : float or ndarray
+    earth_rate_rad_s : float
+    nu2 : float or ndarray
+        g/R (s^-2).
+    p2 : float or ndarray
+        p^2 = Pl s / (2B sin phi)^2 (s^-2).
+    mu : float or ndarray
+        v / (R u cos phi).
+    omega_rad_s : float or ndarray
+        2 pi / T.
+    """
+
+    latitude_rad: ArrayLike
+    earth_rate_rad_s: float
+    nu2: ArrayLike
+    p2: ArrayLike
+    mu: ArrayLike
+    omega_rad_s: ArrayLike
+
+    def __post_init__(self) -> None:
+        phi = np.asarray(self.latitude_rad, dtype=float)
+        if np.any(~np.isfinite(phi) | (np.abs(phi) >= math.pi / 2) | (phi == 0)):
+            raise InputError(
+                "latitude",
+                f"got {np.degrees(phi).ravel()[0]:.6g} deg",
+                "0 < |latitude| < 90 deg for the transformed form (2.3)/(4.5)",
+                "At the equator the transformation (2.1) is singular; use form='full'",
+            )
+        _positive(self.nu2, "nu^2", "s^-2")
+        _positive(self.p2, "p^2", "s^-2")
+        _positive(self.omega_rad_s, "omega (circulation frequency)", "rad/s")
+        mu = np.asarray(self.mu, dtype=float)
+        if np.any(~np.isfinite(mu) | (mu < 0)):
+            raise InputError("mu", f"got {mu.ravel()[0]!r}", "mu >= 0")
+
+    @classmethod
+    def from_paper(
+        cls,
+        p2: float,
+        Omega0_sq: float,
+        nu2: float,
+        latitude_rad: float,
+        period_s: float,
+        earth_rate_rad_s: float = EARTH.rate_rad_s,
+    ) -> HighLatitudeCompass:
+        """From the intermediate quantities of Koshlyakov 1959, sect. 4 (mu from (4.8))."""
+        omega = 2 * math.pi / period_s
+        return cls(latitude_rad, earth_rate_rad_s, nu2, p2, math.pi / 2 * math.sqrt(Omega0_sq) / omega, omega)
+
+    @classmethod
+    def from_physical(cls, compass: TwoRotorGyrocompass, circulation: SteadyTurn) -> HighLatitudeCompass:
+        """From the compass and a circulation (p from sin(eps0) = sin(phi), (4.4))."""
+        e = compass.earth
+        phi = circulation.latitude0_rad
+        return cls(
+            phi,
+            e.rate_rad_s,
+            e.schuler_frequency_sq,
+            compass.p2(np.sin(phi) ** 2),
+            circulation.speed_m_s / (e.equatorial_speed_m_s * np.cos(phi)),
+            circulation.circulation_frequency_rad_s,
+        )
+
+    @property
+    def Omega0(self) -> NDArray:
+        """Omega0 = (2/pi) mu omega (rad/s), eq. (4.8)."""
+        return 2 / math.pi * np.asarray(self.mu) * np.asarray(self.omega_rad_s)
+
+    @property
+    def period_s(self) -> NDArray:
+        return 2 * math.pi / np.asarray(self.omega_rad_s, dtype=float)
+
+    def matrix(self, t: ArrayLike) -> NDArray:
+        """A(t) of (4.5), shape (..., 4, 4)."""
+        om = np.asarray(self.omega_rad_s, dtype=float)
+        Omega = -np.asarray(self.mu) * om * np.sin(om * np.asarray(t))
+        return tuned_matrix(self.latitude_rad, self.earth_rate_rad_s, self.nu2, self.p2, Omega)
+
+    def system(self) -> LinearPeriodicSystem:
+        return LinearPeriodicSystem(
+            self.matrix, self.period_s, 4, symplectic_form_tuned(self.latitude_rad), "Koshlyakov 1959 (4.5)"
+        )
+
+    def energy_weights(self) -> NDArray:
+        return energy_weights(self.latitude_rad, self.earth_rate_rad_s, self.nu2, self.p2)
+
+    def first_approximation(self) -> FirstApproximation:
+        """Monodromy of the piecewise-constant Omega = -+Omega0 system, (4.13)-(4.16)."""
+        Om0 = self.Omega0
+        b, c = characteristic_coefficients_constant(self.p2, self.nu2, Om0**2)
+        roots = biquadratic_roots(b, c)
+        lam2 = np.stack([roots[..., 0] ** 2, roots[..., 2] ** 2], axis=-1)
+        in_band = (np.asarray(self.nu2) < Om0**2) & (Om0**2 < np.asarray(self.p2))
+        m = np.where(in_band, roots[..., 0].real, np.nan)
+        q = np.abs(roots[..., 2].imag)
+        half = np.pi / np.asarray(self.omega_rad_s)
+        props = [
+            biquadratic_expm(
+                tuned_matrix(self.latitude_rad, self.earth_rate_rad_s, self.nu2, self.p2, sign * Om0),
+                half, lam2[..., 0], lam2[..., 1],
+            )
+            for sign in (-1.0, 1.0)
+        ]
+        return FirstApproximation(Om0, lam2, m, q, props[0], props[1], props[1] @ props[0], in_band)
+
+
+# --- general manoeuvres ------------------------------------------------------------------
+
+
+def _period_of(motion: Maneuver) -> NDArray:
+    period = motion.period_s
+    if period is None or np.any(~np.isfinite(np.asarray(period))):
+        raise InputError(
+            "manoeuvre",
+            "the velocity history is not periodic",
+            "a periodic manoeuvre (a circulation, or Maneuver.sequence(..., repeat=True))",
+            "Floquet theory needs periodic coefficients; for constant coefficients use the "
+            "characteristic equation (2.5)",
+        )
+    return np.asarray(period, dtype=float)
+
+
+def _sample_speeds(compass: TwoRotorGyrocompass, motion: Maneuver, period: NDArray, tuned: bool) -> NDArray:
+    """cos(eps0) over one period on 512 samples; raise if the compass has no equilibrium."""
+    e = compass.earth
+    t = np.linspace(0.0, 1.0, 513)[:-1].reshape((-1,) + (1,) * period.ndim) * period
+    v_n, v_e = motion.velocity(t)
+    V = absolute_speed_m_s(motion.latitude0_rad, v_n, v_e, e)
+    cos_e = V / e.equatorial_speed_m_s if tuned else compass.cos_eps0(V)
+    worst = float(np.max(cos_e))
+    if worst >= 1.0:
+        limit = (
+            "V < R u (eq. (1.1) with (2.2))"
+            if tuned
+            else f"V < 2Bg/Pl = {float(np.min(np.asarray(compass.spin_momentum_N_m_s) * e.gravity_m_s2 / np.asarray(compass.pendulous_moment_N_m))):.6g} m/s"
+        )
+        raise InputError(
+            "ship speed",
+            f"cos(eps0) = Pl V/(2Bg) reaches {worst:.6g} > 1 in (1.1) (absolute speed V up to "
+            f"{float(np.max(V)):.6g} m/s): the rotors cannot settle, the compass has no equilibrium",
+            limit,
+            "Reduce the ship speed, or increase 2B / decrease Pl",
+        )
+    return 1.0 - cos_e**2
+
+
+def two_rotor_system(
+    compass: TwoRotorGyrocompass, motion: Maneuver, form: Form = "exact", *, track_latitude: bool = False
+) -> LinearPeriodicSystem:
+    """The perturbed-motion equations of the two-rotor gyrocompass on a periodic manoeuvre.
+
+    Parameters
+    ----------
+    compass : TwoRotorGyrocompass
+    motion : Maneuver
+        A periodic manoeuvre (``period_s`` finite).
+    form : {"simplified", "exact", "full"}
+        (4.5), (2.3) with (3.4)/(3.5), or (1.2); see the module docstring.
+    track_latitude : bool
+        For ``form="full"`` only: evaluate Omega(t) at the ship's current latitude instead of
+        its initial one.
+
+    Warns
+    -----
+    TuningWarning
+        ``form`` is "simplified" or "exact" and (2.2) does not hold to 1e-6.
+    ApproximationWarning
+        ``form="simplified"`` with mu > 0.3.
+    """
+    if form not in ("simplified", "exact", "full"):
+        raise InputError("form", f"got {form!r}", "'simplified', 'exact' or 'full'")
+    e = compass.earth
+    period = _period_of(motion)
+    phi0 = motion.latitude0_rad
+    if form in ("simplified", "exact"):
+        HighLatitudeCompass(phi0 if np.ndim(phi0) else float(phi0), e.rate_rad_s, 1.0, 1.0, 0.0, 1.0)
+        kappa = np.asarray(compass.tuning_ratio)
+        if np.any(np.abs(kappa - 1) > _TUNING_TOLERANCE):
+            warnings.warn(
+                f"the tuning condition (2.2) 2Bg = Pl R u does not hold: 2Bg/(Pl R u) = "
+                f"{float(np.max(np.abs(kappa - 1)) + 1 if np.max(kappa) > 1 else np.min(kappa)):.6g}; "
+                f"the transformed form '{form}' ((2.3)/(4.5)) is then only approximate, to "
+                f"O(|2Bg/(Pl R u) - 1|); form='full' integrates the exact equations (1.2)",
+                TuningWarning,
+                stacklevel=2,
+            )
+        nu2 = e.schuler_frequency_sq
+        if form == "simplified":
+            sin2 = np.sin(phi0) ** 2
+            _sample_speeds(compass, motion, period, tuned=True)
+            p2 = compass.p2(sin2)
+            mu = np.max(absolute_speed_m_s(phi0, *motion.velocity(0.0 * period), e)) / (
+                e.equatorial_speed_m_s * np.cos(phi0)
+            ) - 1.0
+            mu_ship = np.max(np.abs(np.asarray(motion.velocity(period * 0.25)))) / (
+                e.equatorial_speed_m_s * np.cos(np.max(np.abs(phi0)))
+            )
+            if max(float(np.max(np.abs(mu))), float(mu_ship)) > _MU_LIMIT:
+                warnings.warn(
+                    f"mu = v/(R u cos(phi)) reaches {float(mu_ship):.3g} > {_MU_LIMIT}: the "
+                    "simplified form (4.5) drops O(mu^2) terms; use form='exact'",
+                    ApproximationWarning,
+                    stacklevel=2,
+                )
+
+            def A(t):
+                a_n, _ = motion.acceleration(t)
+                return tuned_matrix(phi0, e.rate_rad_s, nu2, p2, simplified_darboux_rate_rad_s(phi0, a_n, e))
+
+            name = "Koshlyakov 1959 (4.5), simplified"
+        else:
+            _sample_speeds(compass, motion, period, tuned=True)
+
+            def A(t):
+                v_n, v_e = motion.velocity(t)
+                a_n, a_e = motion.acceleration(t)
+                V = absolute_speed_m_s(phi0, v_n, v_e, e)
+                sin2 = 1.0 - (V / e.equatorial_speed_m_s) ** 2
+                Omega = darboux_rate_rad_s(phi0, v_n, v_e, a_n, a_e, e)
+                return tuned_matrix(phi0, e.rate_rad_s, nu2, compass.p2(sin2), Omega)
+
+            name = "Koshlyakov 1959 (2.3) with (3.4)/(3.5)"
+        J = symplectic_form_tuned(phi0)
+    else:
+        _sample_speeds(compass, motion, period, tuned=False)
+
+        # z = D y with the constant scaling of (2.1) at the initial point: the state is then
+        # comparable with x of the other forms and the error control sees balanced entries.
+        d = np.stack(
+            np.broadcast_arrays(
+                1.0 / (e.equatorial_speed_m_s * np.cos(phi0)),
+                1.0,
+                1.0,
+                1.0 / (np.asarray(compass.spin_momentum_N_m_s) * np.sin(phi0)),
+            ),
+            axis=-1,
+        )
+        d_ratio = d[..., :, None] / d[..., None, :]
+
+        def A(t):
+            lat = motion.latitude_rad(t) if track_latitude else phi0
+            v_n, v_e = motion.velocity(t)
+            a_n, a_e = motion.acceleration(t)
+            V = absolute_speed_m_s(lat, v_n, v_e, e)
+            sin2 = 1.0 - compass.cos_eps0(V) ** 2
+            return full_matrix(compass, sin2, darboux_rate_rad_s(lat, v_n, v_e, a_n, a_e, e)) * d_ratio
+
+        name = "Koshlyakov 1959 (1.2), full"
+        J = symplectic_form_full(compass) / (d[..., :, None] * d[..., None, :])
+    return LinearPeriodicSystem(A, period, 4, J, name)
+
+
+def constant_coefficient_stable(p2: ArrayLike, nu2: ArrayLike, Omega2: ArrayLike) -> NDArray:
+    """(2.6)/(2.7): bounded motion for constant Omega and p iff Omega^2 is outside (nu^2, p^2)."""
+    b, c = characteristic_coefficients_constant(p2, nu2, Omega2)
+    return biquadratic_stable(b, c)

@@ -1,0 +1,22 @@
+"""Motion of the ship (the suspension point) over a rotating spherical Earth."""
+
+from gyrodyn.scenarios.kinematics import (
+    absolute_speed_m_s,
+    darboux_rate_rad_s,
+    simplified_darboux_rate_rad_s,
+    speed_deviation_rad,
+    speed_deviation_rate_rad_s,
+)
+from gyrodyn.scenarios.ship import Leg, LegSequence, Maneuver, SteadyTurn
+
+__all__ = [
+    "Leg",
+    "LegSequence",
+    "Maneuver",
+    "SteadyTurn",
+    "absolute_speed_m_s",
+    "darboux_rate_rad_s",
+    "simplified_darboux_rate_rad_s",
+    "speed_deviation_rad",
+    "speed_deviation_rate_rad_s",
+]

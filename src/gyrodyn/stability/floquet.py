@@ -1,0 +1,306 @@
+"""Monodromy matrices of linear periodic systems, batched over parameter points.
+
+A system ``dx/dt = A(t) x`` with ``A(t + T) = A(t)`` is given by a callable ``A(t)`` that
+returns the matrices of all parameter points at once, shape ``(..., n, n)``. ``t`` may be a
+scalar or an array broadcastable to the batch shape (points with different periods are
+integrated over the same normalized time ``sigma = t / T`` in [0, 1]).
+
+The fundamental matrix X(t), X(0) = I (Koshlyakov 1959, eq. (3.6)), is integrated with an
+embedded Runge-Kutta pair and a step chosen for every step from the pair's local error
+estimate, norm-wise relative to ``||X||`` of each point and maximised over the batch, so that
+every point meets ``rtol``. ``tr A`` is integrated alongside, so that the invariant
+``det X(T) = exp(int_0^T tr A dt)`` (Liouville) can be checked per point.
+"""
+
+from __future__ import annotations
+
+import enum
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from gyrodyn.errors import InputError
+from gyrodyn.stability.tableaus import DORMAND_PRINCE_54, Tableau
+
+__all__ = [
+    "LinearPeriodicSystem",
+    "MonodromyResult",
+    "MonodromyStatus",
+    "Propagation",
+    "monodromy",
+    "propagate",
+]
+
+MatrixFunction = Callable[[NDArray], NDArray]
+_METHODS: dict[str, Tableau] = {"dopri5": DORMAND_PRINCE_54, "auto": DORMAND_PRINCE_54}
+
+
+class MonodromyStatus(enum.Enum):
+    """Outcome of the integration at one parameter point; the value is the message."""
+
+    OK = "integrated to the requested tolerance"
+    NONFINITE = "A(t) returned a non-finite entry at this point"
+    MAX_STEPS = "step budget exhausted before the end of the interval"
+    STEP_UNDERFLOW = "step size underflow: the tolerance cannot be met in double precision"
+
+    @property
+    def code(self) -> int:
+        return list(MonodromyStatus).index(self)
+
+    @classmethod
+    def from_code(cls, code: int) -> MonodromyStatus:
+        return list(cls)[int(code)]
+
+
+@dataclass(frozen=True)
+class LinearPeriodicSystem:
+    """``dx/dt = A(t) x`` with ``A`` periodic of period ``period_s``.
+
+    Parameters
+    ----------
+    matrix : callable
+        ``t -> A(t)``, shape ``(*batch_shape, n, n)``; ``t`` scalar or broadcastable to
+        ``batch_shape``.
+    period_s : array_like
+        Period T (s), scalar or of ``batch_shape``.
+    dimension : int
+        n.
+    symplectic_form : ndarray, optional
+        A constant skew matrix J, shape ``(n, n)`` or ``(*batch_shape, n, n)``, with
+        ``A^T J + J A = 0`` for all t: the system is Hamiltonian and its monodromy matrix M
+        satisfies ``M^T J M = J``, hence the characteristic equation is reciprocal.
+    name : str
+        What the system is, for reports.
+    """
+
+    matrix: MatrixFunction
+    period_s: ArrayLike
+    dimension: int
+    symplectic_form: NDArray | None = None
+    name: str = ""
+
+
+@dataclass(frozen=True)
+class Propagation:
+    """Fundamental matrices at requested fractions of the interval.
+
+    Attributes
+    ----------
+    fractions : ndarray, shape (k,)
+        Output points sigma in (0, 1], times ``t = sigma * t_end``.
+    matrices : ndarray, shape (k, *batch_shape, n, n)
+    log_det : ndarray, shape (k, *batch_shape)
+        ``int_0^t tr A`` at the output points.
+    status : ndarray of int, shape batch_shape
+        :class:`MonodromyStatus` codes.
+    error_estimate : ndarray, shape batch_shape
+        Sum of the accepted local error estimates relative to ``||X||`` (max-norm): an
+        estimate of the global relative error of X at the end.
+    steps : int
+        Accepted steps (common to the batch).
+    """
+
+    fractions: NDArray
+    matrices: NDArray
+    log_det: NDArray
+    status: NDArray
+    error_estimate: NDArray
+    steps: int
+
+    def statuses(self) -> NDArray:
+        """Status of each point as :class:`MonodromyStatus` members (object array)."""
+        return np.vectorize(MonodromyStatus.from_code, otypes=[object])(self.status)
+
+
+@dataclass(frozen=True)
+class MonodromyResult:
+    """Monodromy matrices ``M = X(T)`` of a batch of periodic systems.
+
+    Attributes
+    ----------
+    matrix : ndarray, shape (*batch_shape, n, n)
+    status : ndarray of int, shape batch_shape
+        :class:`MonodromyStatus` codes; :meth:`statuses` gives the members.
+    error_estimate : ndarray, shape batch_shape
+        Estimated relative error of ``M`` (max-norm).
+    liouville_residual : ndarray, shape batch_shape
+        ``|det M - exp(int_0^T tr A)| / exp(int_0^T tr A)``.
+    steps : int
+    """
+
+    matrix: NDArray
+    status: NDArray
+    error_estimate: NDArray
+    liouville_residual: NDArray
+    steps: int
+
+    @property
+    def ok(self) -> NDArray:
+        return self.status == MonodromyStatus.OK.code
+
+    def statuses(self) -> NDArray:
+        return np.vectorize(MonodromyStatus.from_code, otypes=[object])(self.status)
+
+
+def _max_abs(x: NDArray) -> NDArray:
+    return np.max(np.abs(x), axis=(-2, -1))
+
+
+def propagate(
+    A: MatrixFunction,
+    t_end: ArrayLike,
+    *,
+    fractions: ArrayLike = (1.0,),
+    rtol: float = 1e-10,
+    atol: float | None = None,
+    method: str = "auto",
+    max_steps: int = 200_000,
+    batch_shape: tuple[int, ...] | None = None,
+) -> Propagation:
+    """Integrate ``dX/dt = A(t) X``, ``X(0) = I`` over ``[0, t_end]`` for a batch of systems.
+
+    Parameters
+    ----------
+    A : callable
+        ``t -> (*batch_shape, n, n)``.
+    t_end : array_like
+        End of the interval (s), scalar or broadcastable to the batch shape.
+    fractions : array_like
+        Increasing output points in (0, 1] (fractions of ``t_end``); steps land on them.
+    rtol : float
+        Relative tolerance on each step's local error, norm-wise in ``||X||``.
+    atol : float, optional
+        Absolute floor of the error scale; default ``rtol * 1e-3``.
+    method : {"auto", "dopri5"}
+    max_steps : int
+    batch_shape : tuple, optional
+        Known batch shape; found from ``A(0)`` otherwise.
+
+    Returns
+    -------
+    Propagation
+    """
+    if method not in _METHODS:
+        raise InputError("method", f"got {method!r}", " or ".join(repr(m) for m in _METHODS))
+    if not (0 < rtol < 1):
+        raise InputError("rtol", f"got {rtol!r}", "0 < rtol < 1")
+    tab = _METHODS[method]
+    atol = rtol * 1e-3 if atol is None else atol
+    fr = np.asarray(fractions, dtype=float).ravel()
+    if fr.size == 0 or np.any(np.diff(fr) <= 0) or fr[0] <= 0 or fr[-1] > 1:
+        raise InputError("fractions", f"got {fr!r}", "increasing values in (0, 1]")
+    t_end = np.asarray(t_end, dtype=float)
+    if np.any(~np.isfinite(t_end)) or np.any(t_end <= 0):
+        raise InputError("period", f"got {t_end[~np.isfinite(t_end) | (t_end <= 0)].ravel()[:1]}", "finite and > 0 s")
+
+    A0 = np.asarray(A(0.0 * t_end), dtype=float)
+    n = A0.shape[-1]
+    shape = np.broadcast_shapes(A0.shape[:-2], t_end.shape) if batch_shape is None else batch_shape
+    scale_t = np.broadcast_to(t_end, shape)[..., None, None]
+
+    def rhs(sigma: float) -> tuple[NDArray, NDArray]:
+        a = np.broadcast_to(np.asarray(A(sigma * t_end), dtype=float), (*shape, n, n))
+        return a * scale_t
+
+    X = np.broadcast_to(np.eye(n), (*shape, n, n)).copy()
+    log_det = np.zeros(shape)
+    status = np.zeros(shape, dtype=np.int8)
+    err_sum = np.zeros(shape)
+    alive = np.ones(shape, dtype=bool)
+    out_m = np.empty((fr.size, *shape, n, n))
+    out_ld = np.empty((fr.size, *shape))
+
+    s_stages = tab.stages
+    k = [None] * s_stages
+    kt = [None] * s_stages
+    sigma, h = 0.0, min(0.01, fr[0])
+    next_out, steps, safety = 0, 0, 0.9
+    exponent = -1.0 / (tab.error_order + 1)
+    first = rhs(0.0)
+    while next_out < fr.size:
+        if steps >= max_steps:
+            status[alive] = MonodromyStatus.MAX_STEPS.code
+            out_m[next_out:] = np.nan
+            out_ld[next_out:] = np.nan
+            break
+        target = fr[next_out]
+        h = min(h, target - sigma)
+        # stages; k_i = A_i X_i, with A at sigma + c_i h
+        for i in range(s_stages):
+            Ai = first if i == 0 else rhs(sigma + tab.c[i] * h)
+            Xi = X
+            for j in range(i):
+                if tab.a[i, j] != 0.0:
+                    Xi = Xi + (h * tab.a[i, j]) * k[j]
+            k[i] = Ai @ Xi
+            kt[i] = np.trace(Ai, axis1=-2, axis2=-1)
+            last_A = Ai
+        bad = alive & ~np.all(np.isfinite(np.stack(k)), axis=(0, -2, -1))
+        if np.any(bad):
+            status[bad] = MonodromyStatus.NONFINITE.code
+            alive &= ~bad
+        X_new = X + h * sum(tab.b[i] * k[i] for i in range(s_stages) if tab.b[i] != 0)
+        err = h * sum((tab.b[i] - tab.b_hat[i]) * k[i] for i in range(s_stages))
+        scale = atol + rtol * np.maximum(_max_abs(X), _max_abs(X_new))
+        ratio = np.where(alive, _max_abs(err) / scale, 0.0)
+        worst = float(np.max(ratio)) if ratio.size else 0.0
+        if not np.isfinite(worst):
+            worst = 1e10
+        if worst <= 1.0:
+            sigma += h
+            X = np.where(alive[..., None, None], X_new, np.nan)
+            log_det = log_det + h * sum(tab.b[i] * kt[i] for i in range(s_stages))
+            err_sum += np.where(alive, _max_abs(err) / np.maximum(_max_abs(X_new), 1e-300), 0.0)
+            steps += 1
+            # the last node is c = 1 in the pairs used here: its A is A at the new sigma
+            first = last_A if tab.c[-1] == 1.0 else rhs(sigma)
+            if abs(sigma - target) <= 1e-14:
+                sigma = target
+                out_m[next_out] = X
+                out_ld[next_out] = log_det
+                next_out += 1
+            factor = 5.0 if worst == 0 else min(5.0, safety * worst**exponent)
+        else:
+            factor = max(0.2, safety * worst**exponent)
+        h = h * factor
+        if h < 1e-14 * max(sigma, 1e-3):
+            status[alive] = MonodromyStatus.STEP_UNDERFLOW.code
+            out_m[next_out:] = np.nan
+            out_ld[next_out:] = np.nan
+            break
+    return Propagation(fr, out_m, out_ld, status, err_sum, steps)
+
+
+def monodromy(
+    A: MatrixFunction,
+    period: ArrayLike,
+    *,
+    rtol: float = 1e-10,
+    atol: float | None = None,
+    method: str = "auto",
+    max_steps: int = 200_000,
+) -> MonodromyResult:
+    """Monodromy matrices ``M = X(T)`` of ``dx/dt = A(t) x`` for a batch of systems.
+
+    Parameters
+    ----------
+    A : callable
+        ``t -> (*batch_shape, n, n)``, one time (scalar or per point) for all points.
+    period : float or array_like
+        Period T (s), broadcastable to the batch shape.
+    rtol, atol, method, max_steps
+        See :func:`propagate`.
+
+    Returns
+    -------
+    MonodromyResult
+        ``matrix`` of shape ``(*batch_shape, n, n)`` with per-point status, error estimate
+        and the Liouville residual ``|det M / exp(int tr A) - 1|``.
+    """
+    prop = propagate(A, period, rtol=rtol, atol=atol, method=method, max_steps=max_steps)
+    M = prop.matrices[-1]
+    with np.errstate(invalid="ignore", over="ignore"):
+        liouville = np.abs(np.linalg.det(M) * np.exp(-prop.log_det[-1]) - 1.0)
+    return MonodromyResult(M, prop.status, prop.error_estimate, liouville, prop.steps)

@@ -1,0 +1,136 @@
+"""Floquet analysis of a linear periodic system: problem -> :func:`solve_floquet` -> solution."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from gyrodyn.stability.floquet import LinearPeriodicSystem, MonodromyResult, monodromy, propagate
+from gyrodyn.stability.lyapunov import (
+    ReciprocalVerdict,
+    classify_reciprocal,
+    reciprocal_invariants,
+    reciprocity_residual,
+    symplecticity_residual,
+    verdicts,
+)
+
+__all__ = ["FloquetSolution", "max_amplification", "solve_floquet"]
+
+
+@dataclass(frozen=True)
+class FloquetSolution:
+    """Floquet analysis of a batch of 4x4 Hamiltonian periodic systems.
+
+    Attributes
+    ----------
+    system : LinearPeriodicSystem
+    monodromy : MonodromyResult
+    multipliers : ndarray, complex, shape (..., 4)
+        Eigenvalues of M, sorted by decreasing modulus.
+    A1, A2 : ndarray, shape (...)
+        Lyapunov's invariants (3.9)-(3.10).
+    verdict : ndarray of int8, shape (...)
+        :class:`ReciprocalVerdict` codes from (3.8), with the integration error as the
+        uncertainty of A1, A2.
+    growth_rate : ndarray, shape (...)
+        ``max log|rho| / T`` (1/s); 0 on the stable side.
+    reciprocity_residual, symplecticity_residual : ndarray, shape (...)
+        Invariant checks (``nan`` where no symplectic form is known).
+    """
+
+    system: LinearPeriodicSystem
+    monodromy: MonodromyResult
+    multipliers: NDArray
+    A1: NDArray
+    A2: NDArray
+    verdict: NDArray
+    growth_rate: NDArray
+    reciprocity_residual: NDArray
+    symplecticity_residual: NDArray
+
+    @property
+    def stable(self) -> NDArray:
+        """True where (3.8) holds beyond the numerical error."""
+        return self.verdict == ReciprocalVerdict.STABLE.code
+
+    def verdicts(self) -> NDArray:
+        """Verdicts as :class:`ReciprocalVerdict` members."""
+        return verdicts(self.verdict)
+
+
+def solve_floquet(system: LinearPeriodicSystem, *, rtol: float = 1e-10, method: str = "auto") -> FloquetSolution:
+    """Monodromy matrix, multipliers, Lyapunov invariants and verdict of a 4x4 system.
+
+    Parameters
+    ----------
+    system : LinearPeriodicSystem
+        Dimension 4 with a reciprocal characteristic equation (Hamiltonian, see
+        ``symplectic_form``); the verdict is Lyapunov's (3.8).
+    rtol : float
+        Integration tolerance; the estimated error of M (scaled by ``||M||``) is the
+        uncertainty under which a point near a boundary of (3.8) stays undecided.
+    """
+    if system.dimension != 4:
+        raise ValueError("solve_floquet handles 4x4 reciprocal systems; got n = %d" % system.dimension)
+    res = monodromy(system.matrix, system.period_s, rtol=rtol, method=method)
+    M = res.matrix
+    A1, A2 = reciprocal_invariants(M)
+    norm = np.max(np.abs(M), axis=(-2, -1))
+    # A1 is a sum of 4 entries, A2 of 12 products: scale the relative error accordingly
+    uncertainty = 12 * np.maximum(res.error_estimate, 1e-15) * np.maximum(norm, 1.0) ** 2
+    verdict = classify_reciprocal(A1, A2, uncertainty)
+    mult = np.linalg.eigvals(np.where(np.isfinite(M), M, 0.0))
+    order = np.argsort(-np.abs(mult), axis=-1)
+    mult = np.take_along_axis(mult, order, axis=-1)
+    period = np.broadcast_to(np.asarray(system.period_s, dtype=float), A1.shape)
+    growth = np.maximum(np.log(np.abs(mult[..., 0])), 0.0) / period
+    growth = np.where(verdict == ReciprocalVerdict.STABLE.code, 0.0, growth)
+    if system.symplectic_form is not None:
+        symp = symplecticity_residual(M, system.symplectic_form)
+    else:
+        symp = np.full(A1.shape, np.nan)
+    return FloquetSolution(system, res, mult, A1, A2, verdict, growth, reciprocity_residual(M), symp)
+
+
+def max_amplification(
+    system: LinearPeriodicSystem,
+    t_end: float | NDArray,
+    *,
+    weights: NDArray | None = None,
+    samples: int = 240,
+    rtol: float = 1e-10,
+) -> tuple[NDArray, NDArray]:
+    """Largest amplification ``max_t ||W X(t) W^-1||_2`` over ``[0, t_end]``.
+
+    The worst case over all initial states of ``||x(t)||_W / ||x(0)||_W`` with
+    ``||x||_W = ||W x||_2`` (Koshlyakov 1959, sect. 5: growth over a finite interval).
+
+    Parameters
+    ----------
+    system : LinearPeriodicSystem
+    t_end : float or ndarray
+        End of the interval (s), e.g. half a circulation ``pi / omega``.
+    weights : ndarray, shape (..., 4), optional
+        Diagonal of W; identity if omitted.
+    samples : int
+        Number of equally spaced output times at which the norm is evaluated.
+
+    Returns
+    -------
+    amplification : ndarray, shape (...)
+    t_at_max : ndarray, shape (...)
+        Time (s) at which it is reached.
+    """
+    fractions = np.arange(1, samples + 1) / samples
+    prop = propagate(system.matrix, t_end, fractions=fractions, rtol=rtol)
+    X = prop.matrices
+    if weights is not None:
+        w = np.asarray(weights, dtype=float)
+        X = w[..., :, None] * X / w[..., None, :]
+    norms = np.linalg.norm(X, ord=2, axis=(-2, -1))  # (samples, ...)
+    k = np.argmax(norms, axis=0)
+    amp = np.take_along_axis(norms, k[None], axis=0)[0]
+    return np.maximum(amp, 1.0), fractions[k] * np.asarray(t_end, dtype=float)

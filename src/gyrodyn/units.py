@@ -1,0 +1,116 @@
+"""Physical quantities at the input boundary (pint); the numerical core sees plain SI floats.
+
+Gyro-instrument literature of the 1950s writes torques in gram-force centimetres ("g cm")
+and angular momenta in "g cm s". Where a quantity is expected to be a torque or an angular
+momentum and the user's unit has the dimension of that quantity divided by an acceleration
+(i.e. "g" was meant as gram-force), the value is multiplied by standard gravity. This is the
+convention of the seed papers and it is stated in every error and docstring that uses it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import pint
+
+from gyrodyn.errors import InputError
+
+__all__ = ["KINDS", "parse_quantity", "registry"]
+
+
+@lru_cache(maxsize=1)
+def registry() -> pint.UnitRegistry:
+    """The package's single unit registry."""
+    return pint.UnitRegistry()
+
+
+@dataclass(frozen=True)
+class QuantityKind:
+    """An expected kind of quantity: its SI unit and an example spelling for error messages."""
+
+    si_unit: str
+    example: str
+    gravitational: bool = False  # accept "g" meaning gram-force
+
+
+KINDS: dict[str, QuantityKind] = {
+    "angle": QuantityKind("radian", "80deg"),
+    "speed": QuantityKind("meter / second", "30kn or 15.4m/s"),
+    "time": QuantityKind("second", "4min or 240s"),
+    "torque": QuantityKind("newton * meter", "4550gf*cm or 0.446N*m", gravitational=True),
+    "angular_momentum": QuantityKind(
+        "newton * meter * second", "21e4gf*cm*s or 205.9N*m*s", gravitational=True
+    ),
+    "frequency_sq": QuantityKind("1 / second ** 2", "2.03e-5/s^2"),
+}
+
+
+def parse_quantity(text: str | float | int, kind: str, parameter: str) -> float:
+    """Parse a quantity given with its unit and return its value in SI units.
+
+    Parameters
+    ----------
+    text : str
+        The quantity as typed, e.g. ``"80deg"``, ``"30 kn"``, ``"4min"``, ``"4550 g cm"``.
+    kind : str
+        A key of :data:`KINDS`.
+    parameter : str
+        The parameter's name, for the error message.
+
+    Returns
+    -------
+    float
+        The value in the SI unit of ``kind`` (rad, m/s, s, N m, N m s, 1/s^2).
+
+    Raises
+    ------
+    InputError
+        If no unit is given, the text is not a quantity, or its dimension is wrong.
+    """
+    spec = KINDS[kind]
+    ureg = registry()
+    if isinstance(text, int | float):
+        raise InputError(
+            parameter,
+            f"the number {text!r} has no unit",
+            f"a quantity in {spec.si_unit} or a compatible unit",
+            f"Write it with its unit, e.g. {spec.example}",
+        )
+    raw = str(text).strip()
+    try:
+        q = ureg.Quantity(raw)
+    except Exception as exc:  # pint raises several unrelated types for bad text
+        raise InputError(
+            parameter,
+            f"cannot read {raw!r} as a quantity ({exc})",
+            f"a number with a unit, e.g. {spec.example}",
+        ) from None
+    if not isinstance(q, pint.Quantity) or q.dimensionless and kind != "angle":
+        raise InputError(
+            parameter,
+            f"{raw!r} has no unit",
+            f"a quantity in {spec.si_unit} or a compatible unit",
+            f"Write it with its unit, e.g. {spec.example}",
+        )
+    if kind == "angle" and q.unitless:
+        raise InputError(
+            parameter,
+            f"{raw!r} has no unit",
+            "an angle in deg or rad",
+            f"Write it with its unit, e.g. {spec.example}",
+        )
+    target = ureg.Unit(spec.si_unit)
+    if spec.gravitational and not q.check(target.dimensionality):
+        as_force = q * ureg.Quantity(1.0, "standard_gravity")
+        if as_force.check(target.dimensionality):
+            q = as_force
+    try:
+        return float(q.to(target).magnitude)
+    except pint.DimensionalityError:
+        raise InputError(
+            parameter,
+            f"{raw!r} has dimension {q.dimensionality}, not that of {spec.si_unit}",
+            f"a quantity convertible to {spec.si_unit}",
+            f"e.g. {spec.example}",
+        ) from None
