@@ -86,7 +86,7 @@ def parse_quantity(text: str | float | int, kind: str, parameter: str) -> float:
             f"cannot read {raw!r} as a quantity ({exc})",
             f"a number with a unit, e.g. {spec.example}",
         ) from None
-    if not isinstance(q, pint.Quantity) or q.dimensionless and kind != "angle":
+    if not isinstance(q, pint.Quantity) or (q.dimensionless and kind != "angle"):
         raise InputError(
             parameter,
             f"{raw!r} has no unit",

@@ -77,7 +77,9 @@ _MU_LIMIT = 0.3
 def _positive(value: ArrayLike, parameter: str, unit: str) -> NDArray:
     arr = np.asarray(value, dtype=float)
     if np.any(~np.isfinite(arr) | (arr <= 0)):
-        raise InputError(parameter, f"got {arr.ravel()[np.argmin(arr.ravel())]!r} {unit}", f"> 0 {unit}")
+        raise InputError(
+            parameter, f"got {float(arr.ravel()[np.argmin(arr.ravel())]):.6g} {unit}", f"> 0 {unit}"
+        )
     return arr
 
 
@@ -110,28 +112,33 @@ class TwoRotorGyrocompass:
     def koshlyakov1959(cls, earth: Earth = EARTH) -> TwoRotorGyrocompass:
         """The compass of Koshlyakov 1959, sect. 4: Pl = 4550 g cm, s = 200 g cm,
         2B = 21e4 g cm s (gram-force)."""
-        return cls(4550 * GRAM_FORCE_CM_N_M, 200 * GRAM_FORCE_CM_N_M, 21e4 * GRAM_FORCE_CM_N_M, earth)
+        return cls(
+            4550 * GRAM_FORCE_CM_N_M, 200 * GRAM_FORCE_CM_N_M, 21e4 * GRAM_FORCE_CM_N_M, earth
+        )
 
     @property
     def tuning_ratio(self) -> NDArray:
         """kappa = 2Bg / (Pl R u); the tuning condition (2.2) is kappa = 1."""
         e = self.earth
         return (
-            np.asarray(self.spin_momentum_N_m_s) * e.gravity_m_s2
+            np.asarray(self.spin_momentum_N_m_s)
+            * e.gravity_m_s2
             / (np.asarray(self.pendulous_moment_N_m) * e.equatorial_speed_m_s)
         )
 
     def cos_eps0(self, absolute_speed: ArrayLike) -> NDArray:
         """cos(eps0) = Pl V / (2Bg), eq. (1.1)."""
         return (
-            np.asarray(self.pendulous_moment_N_m) * np.asarray(absolute_speed)
+            np.asarray(self.pendulous_moment_N_m)
+            * np.asarray(absolute_speed)
             / (np.asarray(self.spin_momentum_N_m_s) * self.earth.gravity_m_s2)
         )
 
     def p2(self, sin2_eps0: ArrayLike) -> NDArray:
         """p^2 = Pl s / (2B sin eps0)^2 (s^-2), eq. (2.4)."""
         return (
-            np.asarray(self.pendulous_moment_N_m) * np.asarray(self.spring_stiffness_N_m)
+            np.asarray(self.pendulous_moment_N_m)
+            * np.asarray(self.spring_stiffness_N_m)
             / (np.asarray(self.spin_momentum_N_m_s) ** 2 * np.asarray(sin2_eps0))
         )
 
@@ -167,7 +174,11 @@ def omega_coupling(latitude_rad: ArrayLike) -> NDArray:
 
 
 def tuned_matrix(
-    latitude_rad: ArrayLike, earth_rate_rad_s: float, nu2: ArrayLike, p2: ArrayLike, Omega: ArrayLike
+    latitude_rad: ArrayLike,
+    earth_rate_rad_s: float,
+    nu2: ArrayLike,
+    p2: ArrayLike,
+    Omega: ArrayLike,
 ) -> NDArray:
     """Coefficient matrix of (2.3) (and (4.5)), ``x' = A x``, shape (..., 4, 4).
 
@@ -232,25 +243,34 @@ def symplectic_form_full(compass: TwoRotorGyrocompass) -> NDArray:
     return J
 
 
-def energy_weights(latitude_rad: ArrayLike, earth_rate_rad_s: float, nu2: ArrayLike, p2: ArrayLike) -> NDArray:
-    """Diagonal W, shape (..., 4), in whose norm the Omega = 0 motion of (2.3) is a rotation.
+def energy_weights(
+    latitude_rad: ArrayLike, earth_rate_rad_s: float, nu2: ArrayLike, p2: ArrayLike
+) -> NDArray:
+    """Diagonal W, shape (..., 4), of the norm ``||W x||`` used to measure swing-up.
 
-    ``||W x||^2`` is proportional to the energy of the two free oscillators (frequencies nu
-    and p) of sect. 2, so an amplification > 1 in this norm is a genuine swing-up, not a
-    change of units between the coordinates.
+    ``W = (sqrt(u c), nu/sqrt(u c), nu/sqrt(u c), p s sqrt(u)/(nu sqrt(c)))`` with
+    ``c = cos(phi), s = sin(phi)``. In this norm the free oscillations of (2.3) (Omega = 0,
+    frequencies nu and p) are rotations and the Omega-coupling of x2 and x3 is skew; the
+    coupling of x1 and x4 is skew too exactly when p = nu. So for p = nu the norm is
+    conserved for every Omega(t) (Koshlyakov's sect. 6: no swing-up at all), and an
+    amplification > 1 is a genuine swing-up rather than a change of units between the
+    coordinates.
     """
     phi = np.asarray(latitude_rad, dtype=float)
     nu2, p2 = np.asarray(nu2, dtype=float), np.asarray(p2, dtype=float)
     u = earth_rate_rad_s
     c, s = np.cos(phi), np.sin(phi)
     nu = np.sqrt(nu2)
+    w1 = np.sqrt(u * c)
+    w2 = nu / w1
     return np.stack(
-        np.broadcast_arrays(np.sqrt(u * c), nu / np.sqrt(u * c), nu / np.sqrt(u * s), np.sqrt(p2 * u * s) / nu),
-        axis=-1,
+        np.broadcast_arrays(w1, w2, w2, np.sqrt(p2) * s * np.sqrt(u) / (nu * np.sqrt(c))), axis=-1
     )
 
 
-def characteristic_coefficients_constant(p2: ArrayLike, nu2: ArrayLike, Omega2: ArrayLike) -> tuple[NDArray, NDArray]:
+def characteristic_coefficients_constant(
+    p2: ArrayLike, nu2: ArrayLike, Omega2: ArrayLike
+) -> tuple[NDArray, NDArray]:
     """b and c of ``lambda^4 + b lambda^2 + c = 0`` for constant Omega and p, eq. (2.5).
 
     ``b = p^2 + nu^2 + 2 Omega^2``, ``c = (Omega^2 - p^2)(Omega^2 - nu^2)``.
@@ -259,14 +279,20 @@ def characteristic_coefficients_constant(p2: ArrayLike, nu2: ArrayLike, Omega2: 
     return p2 + nu2 + 2 * Omega2, (Omega2 - p2) * (Omega2 - nu2)
 
 
-def critical_speed_m_s(period_s: ArrayLike, latitude_rad: ArrayLike, earth: Earth = EARTH) -> NDArray:
+def critical_speed_m_s(
+    period_s: ArrayLike, latitude_rad: ArrayLike, earth: Earth = EARTH
+) -> NDArray:
     """Ship speed above which Omega0 > nu on a circulation of period T, eq. (4.12).
 
     ``v > (pi/2) (T / T0) R u cos(phi)`` with T0 the Schuler period.
     """
     return (
-        math.pi / 2 * np.asarray(period_s) / earth.schuler_period_s
-        * earth.equatorial_speed_m_s * np.cos(latitude_rad)
+        math.pi
+        / 2
+        * np.asarray(period_s)
+        / earth.schuler_period_s
+        * earth.equatorial_speed_m_s
+        * np.cos(latitude_rad)
     )
 
 
@@ -345,7 +371,7 @@ class HighLatitudeCompass:
         _positive(self.omega_rad_s, "omega (circulation frequency)", "rad/s")
         mu = np.asarray(self.mu, dtype=float)
         if np.any(~np.isfinite(mu) | (mu < 0)):
-            raise InputError("mu", f"got {mu.ravel()[0]!r}", "mu >= 0")
+            raise InputError("mu", f"got {float(mu.ravel()[0]):.6g}", "mu >= 0")
 
     @classmethod
     def from_paper(
@@ -359,10 +385,19 @@ class HighLatitudeCompass:
     ) -> HighLatitudeCompass:
         """From the intermediate quantities of Koshlyakov 1959, sect. 4 (mu from (4.8))."""
         omega = 2 * math.pi / period_s
-        return cls(latitude_rad, earth_rate_rad_s, nu2, p2, math.pi / 2 * math.sqrt(Omega0_sq) / omega, omega)
+        return cls(
+            latitude_rad,
+            earth_rate_rad_s,
+            nu2,
+            p2,
+            math.pi / 2 * math.sqrt(Omega0_sq) / omega,
+            omega,
+        )
 
     @classmethod
-    def from_physical(cls, compass: TwoRotorGyrocompass, circulation: SteadyTurn) -> HighLatitudeCompass:
+    def from_physical(
+        cls, compass: TwoRotorGyrocompass, circulation: SteadyTurn
+    ) -> HighLatitudeCompass:
         """From the compass and a circulation (p from sin(eps0) = sin(phi), (4.4))."""
         e = compass.earth
         phi = circulation.latitude0_rad
@@ -392,7 +427,11 @@ class HighLatitudeCompass:
 
     def system(self) -> LinearPeriodicSystem:
         return LinearPeriodicSystem(
-            self.matrix, self.period_s, 4, symplectic_form_tuned(self.latitude_rad), "Koshlyakov 1959 (4.5)"
+            self.matrix,
+            self.period_s,
+            4,
+            symplectic_form_tuned(self.latitude_rad),
+            "Koshlyakov 1959 (4.5)",
         )
 
     def energy_weights(self) -> NDArray:
@@ -410,8 +449,12 @@ class HighLatitudeCompass:
         half = np.pi / np.asarray(self.omega_rad_s)
         props = [
             biquadratic_expm(
-                tuned_matrix(self.latitude_rad, self.earth_rate_rad_s, self.nu2, self.p2, sign * Om0),
-                half, lam2[..., 0], lam2[..., 1],
+                tuned_matrix(
+                    self.latitude_rad, self.earth_rate_rad_s, self.nu2, self.p2, sign * Om0
+                ),
+                half,
+                lam2[..., 0],
+                lam2[..., 1],
             )
             for sign in (-1.0, 1.0)
         ]
@@ -434,8 +477,13 @@ def _period_of(motion: Maneuver) -> NDArray:
     return np.asarray(period, dtype=float)
 
 
-def _sample_speeds(compass: TwoRotorGyrocompass, motion: Maneuver, period: NDArray, tuned: bool) -> NDArray:
-    """cos(eps0) over one period on 512 samples; raise if the compass has no equilibrium."""
+def _sample_speeds(
+    compass: TwoRotorGyrocompass, motion: Maneuver, period: NDArray, tuned: bool
+) -> tuple[NDArray, NDArray]:
+    """sin^2(eps0) on 512 samples of a period and the largest ship speed per point.
+
+    Raises if cos(eps0) of (1.1) reaches 1 anywhere: the compass then has no equilibrium.
+    """
     e = compass.earth
     t = np.linspace(0.0, 1.0, 513)[:-1].reshape((-1,) + (1,) * period.ndim) * period
     v_n, v_e = motion.velocity(t)
@@ -455,11 +503,15 @@ def _sample_speeds(compass: TwoRotorGyrocompass, motion: Maneuver, period: NDArr
             limit,
             "Reduce the ship speed, or increase 2B / decrease Pl",
         )
-    return 1.0 - cos_e**2
+    return 1.0 - cos_e**2, np.max(np.hypot(v_n, v_e), axis=0)
 
 
 def two_rotor_system(
-    compass: TwoRotorGyrocompass, motion: Maneuver, form: Form = "exact", *, track_latitude: bool = False
+    compass: TwoRotorGyrocompass,
+    motion: Maneuver,
+    form: Form = "exact",
+    *,
+    track_latitude: bool = False,
 ) -> LinearPeriodicSystem:
     """The perturbed-motion equations of the two-rotor gyrocompass on a periodic manoeuvre.
 
@@ -487,12 +539,14 @@ def two_rotor_system(
     period = _period_of(motion)
     phi0 = motion.latitude0_rad
     if form in ("simplified", "exact"):
-        HighLatitudeCompass(phi0 if np.ndim(phi0) else float(phi0), e.rate_rad_s, 1.0, 1.0, 0.0, 1.0)
-        kappa = np.asarray(compass.tuning_ratio)
-        if np.any(np.abs(kappa - 1) > _TUNING_TOLERANCE):
+        HighLatitudeCompass(
+            phi0 if np.ndim(phi0) else float(phi0), e.rate_rad_s, 1.0, 1.0, 0.0, 1.0
+        )
+        kappa = np.asarray(compass.tuning_ratio).ravel()
+        worst = float(kappa[np.argmax(np.abs(kappa - 1))])
+        if abs(worst - 1) > _TUNING_TOLERANCE:
             warnings.warn(
-                f"the tuning condition (2.2) 2Bg = Pl R u does not hold: 2Bg/(Pl R u) = "
-                f"{float(np.max(np.abs(kappa - 1)) + 1 if np.max(kappa) > 1 else np.min(kappa)):.6g}; "
+                f"the tuning condition (2.2) 2Bg = Pl R u does not hold: 2Bg/(Pl R u) = {worst:.6g}; "
                 f"the transformed form '{form}' ((2.3)/(4.5)) is then only approximate, to "
                 f"O(|2Bg/(Pl R u) - 1|); form='full' integrates the exact equations (1.2)",
                 TuningWarning,
@@ -501,25 +555,22 @@ def two_rotor_system(
         nu2 = e.schuler_frequency_sq
         if form == "simplified":
             sin2 = np.sin(phi0) ** 2
-            _sample_speeds(compass, motion, period, tuned=True)
+            _, ship_speed = _sample_speeds(compass, motion, period, tuned=True)
             p2 = compass.p2(sin2)
-            mu = np.max(absolute_speed_m_s(phi0, *motion.velocity(0.0 * period), e)) / (
-                e.equatorial_speed_m_s * np.cos(phi0)
-            ) - 1.0
-            mu_ship = np.max(np.abs(np.asarray(motion.velocity(period * 0.25)))) / (
-                e.equatorial_speed_m_s * np.cos(np.max(np.abs(phi0)))
-            )
-            if max(float(np.max(np.abs(mu))), float(mu_ship)) > _MU_LIMIT:
+            mu = float(np.max(ship_speed / (e.equatorial_speed_m_s * np.cos(phi0))))
+            if mu > _MU_LIMIT:
                 warnings.warn(
-                    f"mu = v/(R u cos(phi)) reaches {float(mu_ship):.3g} > {_MU_LIMIT}: the "
-                    "simplified form (4.5) drops O(mu^2) terms; use form='exact'",
+                    f"mu = v/(R u cos(phi)) reaches {mu:.3g} > {_MU_LIMIT}: the simplified form "
+                    "(4.5) drops O(mu^2) terms; use form='exact'",
                     ApproximationWarning,
                     stacklevel=2,
                 )
 
             def A(t):
                 a_n, _ = motion.acceleration(t)
-                return tuned_matrix(phi0, e.rate_rad_s, nu2, p2, simplified_darboux_rate_rad_s(phi0, a_n, e))
+                return tuned_matrix(
+                    phi0, e.rate_rad_s, nu2, p2, simplified_darboux_rate_rad_s(phi0, a_n, e)
+                )
 
             name = "Koshlyakov 1959 (4.5), simplified"
         else:
@@ -557,7 +608,9 @@ def two_rotor_system(
             a_n, a_e = motion.acceleration(t)
             V = absolute_speed_m_s(lat, v_n, v_e, e)
             sin2 = 1.0 - compass.cos_eps0(V) ** 2
-            return full_matrix(compass, sin2, darboux_rate_rad_s(lat, v_n, v_e, a_n, a_e, e)) * d_ratio
+            return (
+                full_matrix(compass, sin2, darboux_rate_rad_s(lat, v_n, v_e, a_n, a_e, e)) * d_ratio
+            )
 
         name = "Koshlyakov 1959 (1.2), full"
         J = symplectic_form_full(compass) / (d[..., :, None] * d[..., None, :])

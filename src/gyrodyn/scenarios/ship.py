@@ -40,7 +40,9 @@ def _check_positive(value: NDArray, parameter: str, unit: str, *, allow_zero: bo
     if np.any(bad):
         relation = ">= 0" if allow_zero else "> 0"
         raise InputError(
-            parameter, f"got {np.asarray(value)[bad].ravel()[0]!r} {unit}", f"{relation} {unit}"
+            parameter,
+            f"got {float(np.asarray(value)[bad].ravel()[0]):.6g} {unit}",
+            f"{relation} {unit}",
         )
 
 
@@ -144,7 +146,9 @@ class Maneuver(ABC):
         if sense not in ("port", "starboard"):
             raise InputError("sense", f"got {sense!r}", "'port' or 'starboard'")
         sign = -1.0 if sense == "port" else 1.0
-        return SteadyTurn(latitude_rad, speed_m_s, initial_course_rad, sign * 2 * np.pi / period, earth)
+        return SteadyTurn(
+            latitude_rad, speed_m_s, initial_course_rad, sign * 2 * np.pi / period, earth
+        )
 
     @staticmethod
     def sequence(
@@ -180,7 +184,10 @@ class SteadyTurn(Maneuver):
         earth: Earth = EARTH,
     ) -> None:
         arrays = np.broadcast_arrays(
-            *(np.asarray(a, dtype=float) for a in (latitude_rad, speed_m_s, initial_course_rad, turn_rate_rad_s))
+            *(
+                np.asarray(a, dtype=float)
+                for a in (latitude_rad, speed_m_s, initial_course_rad, turn_rate_rad_s)
+            )
         )
         self._lat, self.speed_m_s, self.initial_course_rad, self.turn_rate_rad_s = (
             np.array(a) for a in arrays
@@ -214,7 +221,11 @@ class SteadyTurn(Maneuver):
 
     def _state(self, t):
         return _leg_state(
-            np.asarray(t, dtype=float), self.speed_m_s, self.initial_course_rad, 0.0, self.turn_rate_rad_s
+            np.asarray(t, dtype=float),
+            self.speed_m_s,
+            self.initial_course_rad,
+            0.0,
+            self.turn_rate_rad_s,
         )
 
     def velocity(self, t):
@@ -287,12 +298,14 @@ class LegSequence(Maneuver):
 
     def __post_init__(self) -> None:
         _check_latitude(np.asarray(self.initial_latitude_rad, dtype=float))
-        _check_positive(np.asarray(self.initial_speed_m_s, dtype=float), "ship speed", "m/s", allow_zero=True)
+        _check_positive(
+            np.asarray(self.initial_speed_m_s, dtype=float), "ship speed", "m/s", allow_zero=True
+        )
         if not self.legs:
             raise InputError("legs", "the sequence is empty", "at least one Leg")
         starts, v0, c0, north0 = [0.0], [self.initial_speed_m_s], [self.initial_course_rad], [0.0]
         for k, leg in enumerate(self.legs):
-            v_n, v_e, _, _, north = _leg_state(
+            *_, north = _leg_state(
                 leg.duration_s, v0[-1], c0[-1], leg.acceleration_m_s2, leg.turn_rate_rad_s
             )
             speed_end = v0[-1] + leg.acceleration_m_s2 * leg.duration_s

@@ -193,7 +193,11 @@ def propagate(
         raise InputError("fractions", f"got {fr!r}", "increasing values in (0, 1]")
     t_end = np.asarray(t_end, dtype=float)
     if np.any(~np.isfinite(t_end)) or np.any(t_end <= 0):
-        raise InputError("period", f"got {t_end[~np.isfinite(t_end) | (t_end <= 0)].ravel()[:1]}", "finite and > 0 s")
+        raise InputError(
+            "period",
+            f"got {t_end[~np.isfinite(t_end) | (t_end <= 0)].ravel()[:1]}",
+            "finite and > 0 s",
+        )
 
     A0 = np.asarray(A(0.0 * t_end), dtype=float)
     n = A0.shape[-1]
@@ -219,57 +223,60 @@ def propagate(
     next_out, steps, safety = 0, 0, 0.9
     exponent = -1.0 / (tab.error_order + 1)
     first = rhs(0.0)
-    while next_out < fr.size:
-        if steps >= max_steps:
-            status[alive] = MonodromyStatus.MAX_STEPS.code
-            out_m[next_out:] = np.nan
-            out_ld[next_out:] = np.nan
-            break
-        target = fr[next_out]
-        h = min(h, target - sigma)
-        # stages; k_i = A_i X_i, with A at sigma + c_i h
-        for i in range(s_stages):
-            Ai = first if i == 0 else rhs(sigma + tab.c[i] * h)
-            Xi = X
-            for j in range(i):
-                if tab.a[i, j] != 0.0:
-                    Xi = Xi + (h * tab.a[i, j]) * k[j]
-            k[i] = Ai @ Xi
-            kt[i] = np.trace(Ai, axis1=-2, axis2=-1)
-            last_A = Ai
-        bad = alive & ~np.all(np.isfinite(np.stack(k)), axis=(0, -2, -1))
-        if np.any(bad):
-            status[bad] = MonodromyStatus.NONFINITE.code
-            alive &= ~bad
-        X_new = X + h * sum(tab.b[i] * k[i] for i in range(s_stages) if tab.b[i] != 0)
-        err = h * sum((tab.b[i] - tab.b_hat[i]) * k[i] for i in range(s_stages))
-        scale = atol + rtol * np.maximum(_max_abs(X), _max_abs(X_new))
-        ratio = np.where(alive, _max_abs(err) / scale, 0.0)
-        worst = float(np.max(ratio)) if ratio.size else 0.0
-        if not np.isfinite(worst):
-            worst = 1e10
-        if worst <= 1.0:
-            sigma += h
-            X = np.where(alive[..., None, None], X_new, np.nan)
-            log_det = log_det + h * sum(tab.b[i] * kt[i] for i in range(s_stages))
-            err_sum += np.where(alive, _max_abs(err) / np.maximum(_max_abs(X_new), 1e-300), 0.0)
-            steps += 1
-            # the last node is c = 1 in the pairs used here: its A is A at the new sigma
-            first = last_A if tab.c[-1] == 1.0 else rhs(sigma)
-            if abs(sigma - target) <= 1e-14:
-                sigma = target
-                out_m[next_out] = X
-                out_ld[next_out] = log_det
-                next_out += 1
-            factor = 5.0 if worst == 0 else min(5.0, safety * worst**exponent)
-        else:
-            factor = max(0.2, safety * worst**exponent)
-        h = h * factor
-        if h < 1e-14 * max(sigma, 1e-3):
-            status[alive] = MonodromyStatus.STEP_UNDERFLOW.code
-            out_m[next_out:] = np.nan
-            out_ld[next_out:] = np.nan
-            break
+    # points that went non-finite are frozen and excluded from step control; their nan must
+    # not raise floating-point warnings for the healthy points
+    with np.errstate(invalid="ignore", over="ignore"):
+        while next_out < fr.size:
+            if steps >= max_steps:
+                status[alive] = MonodromyStatus.MAX_STEPS.code
+                out_m[next_out:] = np.nan
+                out_ld[next_out:] = np.nan
+                break
+            target = fr[next_out]
+            h = min(h, target - sigma)
+            # stages; k_i = A_i X_i, with A at sigma + c_i h
+            for i in range(s_stages):
+                Ai = first if i == 0 else rhs(sigma + tab.c[i] * h)
+                Xi = X
+                for j in range(i):
+                    if tab.a[i, j] != 0.0:
+                        Xi = Xi + (h * tab.a[i, j]) * k[j]
+                k[i] = Ai @ Xi
+                kt[i] = np.trace(Ai, axis1=-2, axis2=-1)
+                last_A = Ai
+            bad = alive & ~np.all(np.isfinite(np.stack(k)), axis=(0, -2, -1))
+            if np.any(bad):
+                status[bad] = MonodromyStatus.NONFINITE.code
+                alive &= ~bad
+            X_new = X + h * sum(tab.b[i] * k[i] for i in range(s_stages) if tab.b[i] != 0)
+            err = h * sum((tab.b[i] - tab.b_hat[i]) * k[i] for i in range(s_stages))
+            scale = atol + rtol * np.maximum(_max_abs(X), _max_abs(X_new))
+            ratio = np.where(alive, _max_abs(err) / scale, 0.0)
+            worst = float(np.max(ratio)) if ratio.size else 0.0
+            if not np.isfinite(worst):
+                worst = 1e10
+            if worst <= 1.0:
+                sigma += h
+                X = np.where(alive[..., None, None], X_new, np.nan)
+                log_det = log_det + h * sum(tab.b[i] * kt[i] for i in range(s_stages))
+                err_sum += np.where(alive, _max_abs(err) / np.maximum(_max_abs(X_new), 1e-300), 0.0)
+                steps += 1
+                # the last node is c = 1 in the pairs used here: its A is A at the new sigma
+                first = last_A if tab.c[-1] == 1.0 else rhs(sigma)
+                if abs(sigma - target) <= 1e-14:
+                    sigma = target
+                    out_m[next_out] = X
+                    out_ld[next_out] = log_det
+                    next_out += 1
+                factor = 5.0 if worst == 0 else min(5.0, safety * worst**exponent)
+            else:
+                factor = max(0.2, safety * worst**exponent)
+            h = h * factor
+            if h < 1e-14 * max(sigma, 1e-3):
+                status[alive] = MonodromyStatus.STEP_UNDERFLOW.code
+                out_m[next_out:] = np.nan
+                out_ld[next_out:] = np.nan
+                break
     return Propagation(fr, out_m, out_ld, status, err_sum, steps)
 
 

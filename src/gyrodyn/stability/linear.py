@@ -38,7 +38,9 @@ def biquadratic_stable(b: ArrayLike, c: ArrayLike) -> NDArray:
     return (b > 0) & (c > 0) & (b * b - 4 * c > 0)
 
 
-def biquadratic_expm(A: ArrayLike, t: ArrayLike, lam2_first: ArrayLike, lam2_second: ArrayLike) -> NDArray:
+def biquadratic_expm(
+    A: ArrayLike, t: ArrayLike, lam2_first: ArrayLike, lam2_second: ArrayLike
+) -> NDArray:
     """``exp(A t)`` in closed form for 4x4 ``A`` with characteristic polynomial
     ``lambda^4 + b lambda^2 + c`` and distinct ``lambda^2`` roots ``l1 != l2``.
 

@@ -148,8 +148,13 @@ def classify_reciprocal(A1: ArrayLike, A2: ArrayLike, tolerance: ArrayLike = 0.0
     V = ReciprocalVerdict
     codes = np.select(
         [flips, inside, disc < 0, s_hi > 2, s_lo < -2],
-        [V.UNDECIDED.code, V.STABLE.code, V.UNSTABLE_COMPLEX.code,
-         V.UNSTABLE_REAL_POSITIVE.code, V.UNSTABLE_REAL_NEGATIVE.code],
+        [
+            V.UNDECIDED.code,
+            V.STABLE.code,
+            V.UNSTABLE_COMPLEX.code,
+            V.UNSTABLE_REAL_POSITIVE.code,
+            V.UNSTABLE_REAL_NEGATIVE.code,
+        ],
         V.UNDECIDED.code,  # exactly on a boundary
     )
     return codes.astype(np.int8)
@@ -157,8 +162,9 @@ def classify_reciprocal(A1: ArrayLike, A2: ArrayLike, tolerance: ArrayLike = 0.0
 
 def verdicts(codes: ArrayLike) -> NDArray:
     """Map verdict codes to :class:`ReciprocalVerdict` members (object array)."""
-    members = np.array(list(ReciprocalVerdict), dtype=object)
-    return members[np.asarray(codes, dtype=int)]
+    members = np.empty(len(ReciprocalVerdict), dtype=object)
+    members[:] = list(ReciprocalVerdict)
+    return np.asarray(members[np.asarray(codes, dtype=int)], dtype=object)
 
 
 def reciprocal_multipliers(A1: ArrayLike, A2: ArrayLike) -> NDArray:

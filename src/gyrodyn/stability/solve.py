@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from gyrodyn.errors import InputError
 from gyrodyn.stability.floquet import LinearPeriodicSystem, MonodromyResult, monodromy, propagate
 from gyrodyn.stability.lyapunov import (
     ReciprocalVerdict,
@@ -61,7 +62,9 @@ class FloquetSolution:
         return verdicts(self.verdict)
 
 
-def solve_floquet(system: LinearPeriodicSystem, *, rtol: float = 1e-10, method: str = "auto") -> FloquetSolution:
+def solve_floquet(
+    system: LinearPeriodicSystem, *, rtol: float = 1e-10, method: str = "auto"
+) -> FloquetSolution:
     """Monodromy matrix, multipliers, Lyapunov invariants and verdict of a 4x4 system.
 
     Parameters
@@ -74,7 +77,11 @@ def solve_floquet(system: LinearPeriodicSystem, *, rtol: float = 1e-10, method: 
         uncertainty under which a point near a boundary of (3.8) stays undecided.
     """
     if system.dimension != 4:
-        raise ValueError("solve_floquet handles 4x4 reciprocal systems; got n = %d" % system.dimension)
+        raise InputError(
+            "system.dimension",
+            f"got n = {system.dimension}",
+            "n = 4 (Lyapunov's reciprocal criterion (3.8) is for 4x4 systems)",
+        )
     res = monodromy(system.matrix, system.period_s, rtol=rtol, method=method)
     M = res.matrix
     A1, A2 = reciprocal_invariants(M)
@@ -92,7 +99,9 @@ def solve_floquet(system: LinearPeriodicSystem, *, rtol: float = 1e-10, method: 
         symp = symplecticity_residual(M, system.symplectic_form)
     else:
         symp = np.full(A1.shape, np.nan)
-    return FloquetSolution(system, res, mult, A1, A2, verdict, growth, reciprocity_residual(M), symp)
+    return FloquetSolution(
+        system, res, mult, A1, A2, verdict, growth, reciprocity_residual(M), symp
+    )
 
 
 def max_amplification(

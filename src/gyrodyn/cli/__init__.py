@@ -1,0 +1,1 @@
+"""The ``gyrodyn`` command line."""

@@ -1,0 +1,154 @@
+"""``gyrodyn``: command-line entry point (Typer).
+
+Every command prints a readable table by default and one JSON object with ``--json``.
+Bad input exits with code 2 and one line on stderr naming the parameter.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import warnings
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+
+from gyrodyn.errors import GyrodynWarning, InputError
+
+app = typer.Typer(
+    name="gyrodyn",
+    help="Dynamics, stability and drift of gyroscopic instruments on moving bases.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+floquet_app = typer.Typer(
+    help="Floquet (periodic-coefficient) stability analyses.", no_args_is_help=True
+)
+app.add_typer(floquet_app, name="floquet")
+
+JsonFlag = Annotated[bool, typer.Option("--json", help="Print one JSON object instead of a table.")]
+
+
+def _fail(exc: InputError) -> None:
+    Console(stderr=True, soft_wrap=True).print(f"[red]error:[/] {exc}", highlight=False)
+    raise typer.Exit(code=2)
+
+
+def _emit(obj: dict, as_json: bool, table_fn) -> None:
+    if as_json:
+        typer.echo(json.dumps(obj, indent=2, allow_nan=False))
+    else:
+        Console().print(table_fn(obj))
+
+
+@app.command()
+def reproduce(
+    paper: Annotated[str, typer.Argument(help="Which paper: koshlyakov1959, or all.")] = "all",
+    as_json: JsonFlag = False,
+    out: Annotated[
+        Path | None, typer.Option("--out", help="Directory for results.json (created if missing).")
+    ] = None,
+) -> None:
+    """Reproduce every published number of the seed papers, side by side with ours."""
+    from gyrodyn.report.text import reproduction_table
+    from gyrodyn.reproduce import PAPERS
+
+    names = list(PAPERS) if paper == "all" else [paper]
+    unknown = [n for n in names if n not in PAPERS]
+    if unknown:
+        _fail(InputError("PAPER", f"unknown paper {unknown[0]!r}", "all, " + ", ".join(PAPERS)))
+    results = {n: PAPERS[n]() for n in names}
+    payload = results[names[0]] if len(names) == 1 else {"papers": results}
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "results.json").write_text(json.dumps(results, indent=2, allow_nan=False))
+    if as_json:
+        typer.echo(json.dumps(payload, indent=2, allow_nan=False))
+    else:
+        console = Console()
+        for r in results.values():
+            console.print(reproduction_table(r))
+            if "discrepancy" in r:
+                console.print(
+                    "[bold]Printed vs physical parameters:[/] " + r["discrepancy"]["explanation"]
+                )
+        if out is not None:
+            console.print(f"results written to {out / 'results.json'}")
+    failed = [c["name"] for r in results.values() for c in r["checks"] if not c["ok"]]
+    if failed:
+        Console(stderr=True).print(f"[red]{len(failed)} check(s) failed:[/] " + "; ".join(failed))
+        raise typer.Exit(code=1)
+
+
+@floquet_app.command("two-rotor")
+def floquet_two_rotor(
+    latitude: Annotated[str, typer.Option(help="Latitude, e.g. 80deg.")] = "80deg",
+    speed: Annotated[str, typer.Option(help="Ship speed, e.g. 30kn or 15m/s.")] = "30kn",
+    circulation_period: Annotated[
+        str, typer.Option(help="Circulation period T, e.g. 4min.")
+    ] = "4min",
+    Pl: Annotated[
+        str, typer.Option("--Pl", help="Pendulous moment (g = gram-force), e.g. '4550 g cm'.")
+    ] = "4550 gf*cm",
+    s: Annotated[
+        str, typer.Option("--s", help="Spring stiffness, torque per rad, e.g. '200 g cm'.")
+    ] = "200 gf*cm",
+    two_B: Annotated[
+        str, typer.Option("--2B", help="Angular momentum of both rotors, e.g. '21e4 g cm s'.")
+    ] = "21e4 gf*cm*s",
+    form: Annotated[
+        str, typer.Option(help="simplified (4.5), exact (2.3) or full (1.2).")
+    ] = "simplified",
+    initial_course: Annotated[
+        str, typer.Option(help="Course at t = 0 (0deg North, 90deg East).")
+    ] = "0deg",
+    rtol: Annotated[float, typer.Option(help="Integration tolerance.")] = 1e-10,
+    as_json: JsonFlag = False,
+) -> None:
+    """Monodromy matrix, multipliers and Lyapunov's verdict (3.8) for the two-rotor compass
+    (Koshlyakov 1959) on successive circulations to port."""
+    from gyrodyn.analysis.two_rotor import analyze_two_rotor
+    from gyrodyn.models.two_rotor_gyrocompass import TwoRotorGyrocompass
+    from gyrodyn.report.text import floquet_table
+    from gyrodyn.units import parse_quantity
+
+    try:
+        if form not in ("simplified", "exact", "full"):
+            raise InputError("--form", f"got {form!r}", "simplified, exact or full")
+        if not (0 < rtol < 1e-3):
+            raise InputError("--rtol", f"got {rtol!r}", "0 < rtol < 1e-3")
+        compass = TwoRotorGyrocompass(
+            parse_quantity(Pl, "torque", "--Pl"),
+            parse_quantity(s, "torque", "--s"),
+            parse_quantity(two_B, "angular_momentum", "--2B"),
+        )
+        lat = parse_quantity(latitude, "angle", "--latitude")
+        v = parse_quantity(speed, "speed", "--speed")
+        T = parse_quantity(circulation_period, "time", "--circulation-period")
+        c0 = parse_quantity(initial_course, "angle", "--initial-course")
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", GyrodynWarning)
+            result = analyze_two_rotor(
+                compass, lat, v, T, form=form, initial_course_rad=c0, rtol=rtol
+            )
+    except InputError as exc:
+        _fail(exc)
+    for w in {str(w.message) for w in caught}:
+        Console(stderr=True, soft_wrap=True).print(f"[yellow]warning:[/] {w}", highlight=False)
+    _emit(result.to_dict(), as_json, floquet_table)
+
+
+def main() -> None:
+    """Console-script entry point."""
+    try:
+        app()
+    except InputError as exc:  # raised outside a command's own handler
+        Console(stderr=True, soft_wrap=True).print(f"[red]error:[/] {exc}", highlight=False)
+        sys.exit(2)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,488 @@
+"""Reproduction of V. N. Koshlyakov, "On the theory of gyrocompasses", PMM 23 (1959).
+
+Every number the paper prints is recomputed, and each is also obtained by a second,
+independent method (closed form vs matrix exponential vs numerical integration; the batched
+Runge-Kutta engine vs SciPy's DOP853).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.linalg import expm
+
+from gyrodyn.constants.earth import EARTH, KNOT_M_S, Earth
+from gyrodyn.models.two_rotor_gyrocompass import (
+    GRAM_FORCE_CM_N_M,
+    HighLatitudeCompass,
+    TwoRotorGyrocompass,
+    characteristic_coefficients_constant,
+    tuned_matrix,
+    two_rotor_system,
+)
+from gyrodyn.reproduce.checks import Check, compare_digits, compare_rel
+from gyrodyn.scenarios.ship import Maneuver
+from gyrodyn.stability.floquet import monodromy
+from gyrodyn.stability.linear import biquadratic_roots
+from gyrodyn.stability.lyapunov import lyapunov_region, reciprocal_invariants
+from gyrodyn.stability.solve import max_amplification, solve_floquet
+
+__all__ = ["PUBLISHED", "reproduce_koshlyakov1959"]
+
+CITATION = (
+    "V. N. Koshlyakov, K teorii girokompasov (On the theory of gyrocompasses), PMM 23(5), 1959"
+)
+
+#: Numbers printed in the paper (sect. 4), with their equation numbers.
+PUBLISHED = {
+    "p2": 2.0300e-5,  # s^-2, sect. 4
+    "Omega0_sq": 1.02438e-5,  # s^-2, sect. 4
+    "nu2": 0.15376e-5,  # s^-2, sect. 4
+    "m": 1.405799e-3,  # s^-1, (4.13)
+    "q": 6.655935e-3,  # s^-1, (4.13)
+    "matrix_4_16": [
+        [0.932136, 28.392466, -1.123568, -0.491128],
+        [-0.00456165, 0.932136, -0.0909062, -0.031682],
+        [-0.00558646, -0.0865987, 0.492616, -0.177823],
+        [-0.0160291, -0.198115, 4.249876, 0.492616],
+    ],
+    "eq_4_17": (-2.849, 3.805),  # (A1, A2) of rho^4 - 2.849 rho^3 + 3.805 rho^2 - ...
+    "eq_4_18": (-2.848, 3.809),  # "Strela" integration of (4.5)
+    "latitude_deg": 80.0,
+    "speed_kn": 30.0,
+    "period_min": 4.0,
+    "Pl_gf_cm": 4550.0,
+    "s_gf_cm": 200.0,
+    "2B_gf_cm_s": 21e4,
+}
+
+
+def _scipy_monodromy(A, period: float) -> np.ndarray:
+    """Monodromy by SciPy's DOP853 (an integrator independent of gyrodyn's engine)."""
+    sol = solve_ivp(
+        lambda t, y: (A(t) @ y.reshape(4, 4)).ravel(),
+        (0.0, period),
+        np.eye(4).ravel(),
+        method="DOP853",
+        rtol=1e-12,
+        atol=1e-14,
+    )
+    return sol.y[:, -1].reshape(4, 4)
+
+
+def reproduce_koshlyakov1959(earth: Earth = EARTH, rtol: float = 1e-10) -> dict:
+    """Recompute sect. 2-6 of Koshlyakov 1959 and compare with every printed number.
+
+    Returns
+    -------
+    dict
+        JSON-ready; keys ``p2``, ``Omega0_sq``, ``nu2``, ``m``, ``q``,
+        ``monodromy_first_approx``, ``A1_first_approx``, ``A2_first_approx``, ``monodromy``,
+        ``A1``, ``A2``, ``stable``, ``checks`` (a list of {name, equation, published,
+        computed, ok, ...}) and the supporting studies.
+    """
+    P = PUBLISHED
+    phi = math.radians(P["latitude_deg"])
+    period = P["period_min"] * 60.0
+    omega = 2 * math.pi / period
+    checks: list[Check] = []
+
+    # --- sect. 4 from the paper's own intermediate quantities ---------------------------
+    hl = HighLatitudeCompass.from_paper(
+        P["p2"], P["Omega0_sq"], P["nu2"], phi, period, earth.rate_rad_s
+    )
+    fa = hl.first_approximation()
+    checks.append(
+        compare_rel(
+            "m",
+            "(4.13)",
+            P["m"],
+            float(fa.m),
+            1e-5,
+            "7 printed digits; rounding of p2, Omega0^2, nu^2",
+        )
+    )
+    checks.append(
+        compare_rel(
+            "q",
+            "(4.13)",
+            P["q"],
+            float(fa.q),
+            1e-5,
+            "7 printed digits; rounding of p2, Omega0^2, nu^2",
+        )
+    )
+    checks.append(
+        Check(
+            "Omega0^2 in the band (4.11)",
+            "(4.11)",
+            "nu^2 < Omega0^2 < p^2",
+            str(bool(fa.in_band)),
+            bool(fa.in_band),
+            "exact",
+        )
+    )
+
+    M1 = fa.monodromy
+    pub = np.array(P["matrix_4_16"])
+    for j in range(4):
+        for k in range(4):
+            checks.append(
+                compare_rel(
+                    f"x_{j + 1}{k + 1}(T)",
+                    "(4.16)",
+                    float(pub[j, k]),
+                    float(M1[j, k]),
+                    1e-3,
+                    "issue's requirement; printed 6 digits",
+                )
+            )
+    # second and third methods for (4.16): matrix exponential (Pade) and numerical integration
+    A_minus = tuned_matrix(phi, earth.rate_rad_s, P["nu2"], P["p2"], -hl.Omega0)
+    A_plus = tuned_matrix(phi, earth.rate_rad_s, P["nu2"], P["p2"], hl.Omega0)
+    half = period / 2
+    M_expm = expm(A_plus * half) @ expm(A_minus * half)
+    M_int = (
+        monodromy(lambda t: A_plus, half, rtol=rtol).matrix
+        @ monodromy(lambda t: A_minus, half, rtol=rtol).matrix
+    )
+    for label, other in (("scipy.linalg.expm", M_expm), ("Runge-Kutta integration", M_int)):
+        d = float(np.max(np.abs(M1 - other)) / np.max(np.abs(M1)))
+        checks.append(
+            Check(
+                f"(4.14) closed form vs {label}",
+                "(4.14)-(4.16)",
+                None,
+                d,
+                d < 1e-8,
+                "rel <= 1e-8 (integration tolerance 1e-10 over 2 half-periods)",
+                d,
+            )
+        )
+
+    A1f, A2f = (float(a) for a in reciprocal_invariants(M1))
+    A1p, A2p = (float(a) for a in reciprocal_invariants(pub))
+    # The printed matrix (4.16) itself gives A1 = -2.849504: (4.17) is truncated, not rounded,
+    # to three decimals, so agreement is to one unit of the last printed place.
+    trunc = f"abs < 1e-3 (3 decimals, truncated: the printed (4.16) gives A1 = {A1p:.6f}, A2 = {A2p:.6f})"
+    for label, pubv, ours in (("A1", P["eq_4_17"][0], A1f), ("A2", P["eq_4_17"][1], A2f)):
+        d = abs(ours - pubv)
+        checks.append(
+            Check(
+                f"{label} (first approximation)",
+                "(4.17)",
+                pubv,
+                ours,
+                d < 1e-3,
+                trunc,
+                d / abs(pubv),
+            )
+        )
+    checks.append(
+        Check(
+            "stable by (3.8), first approximation",
+            "(3.8), (4.17)",
+            "stable",
+            "stable" if lyapunov_region(A1f, A2f) else "unstable",
+            bool(lyapunov_region(A1f, A2f)),
+            "exact inequalities",
+        )
+    )
+
+    # --- integration of (4.5) over one period (the paper's "Strela" run) ------------------
+    sol = solve_floquet(hl.system(), rtol=rtol)
+    A1, A2 = float(sol.A1), float(sol.A2)
+    checks.append(compare_digits("A1 by integrating (4.5)", "(4.18)", P["eq_4_18"][0], A1, 3))
+    checks.append(compare_digits("A2 by integrating (4.5)", "(4.18)", P["eq_4_18"][1], A2, 3))
+    checks.append(
+        Check(
+            "stable by (3.8), integration of (4.5)",
+            "(3.8), (4.18)",
+            "stable",
+            "stable" if bool(sol.stable) else sol.verdicts().item().name,
+            bool(sol.stable),
+            "(3.8) with the integration error as margin",
+        )
+    )
+    M_ref = _scipy_monodromy(hl.matrix, period)
+    A1r, A2r = (float(a) for a in reciprocal_invariants(M_ref))
+    d_inv = max(abs(A1 - A1r), abs(A2 - A2r))
+    checks.append(
+        Check(
+            "A1, A2: gyrodyn engine vs SciPy DOP853",
+            "(4.18)",
+            None,
+            d_inv,
+            d_inv < 1e-7,
+            "abs <= 1e-7 (both integrators at rtol <= 1e-10)",
+            d_inv,
+        )
+    )
+    liou = float(sol.monodromy.liouville_residual)
+    checks.append(
+        Check(
+            "det M = exp(int tr A) = 1",
+            "Liouville; tr A = 0 in (4.5)",
+            1.0,
+            float(np.linalg.det(sol.monodromy.matrix)),
+            liou < 1e-8,
+            "abs <= 1e-8",
+            liou,
+        )
+    )
+    rec = float(sol.reciprocity_residual)
+    checks.append(
+        Check(
+            "characteristic equation reciprocal",
+            "(3.8) ff.",
+            0.0,
+            rec,
+            rec < 1e-8,
+            "abs <= 1e-8",
+            rec,
+        )
+    )
+    symp = float(sol.symplecticity_residual)
+    checks.append(
+        Check(
+            "M^T J M = J (Hamiltonian structure)",
+            "module docstring",
+            0.0,
+            symp,
+            symp < 1e-8,
+            "rel <= 1e-8",
+            symp,
+        )
+    )
+    mods = np.abs(sol.multipliers)
+    pair = float(np.max(np.abs(np.sort(mods) * np.sort(mods)[::-1] - 1)))
+    checks.append(
+        Check(
+            "multipliers in pairs rho, 1/rho",
+            "(3.8) ff.",
+            0.0,
+            pair,
+            pair < 1e-6,
+            "abs <= 1e-6 (eigenvalues near the unit circle are ill-conditioned: ~sqrt(eps))",
+            pair,
+        )
+    )
+
+    # --- the paper's parameters in physical units ----------------------------------------
+    compass = TwoRotorGyrocompass(
+        P["Pl_gf_cm"] * GRAM_FORCE_CM_N_M,
+        P["s_gf_cm"] * GRAM_FORCE_CM_N_M,
+        P["2B_gf_cm_s"] * GRAM_FORCE_CM_N_M,
+        earth,
+    )
+    speed = P["speed_kn"] * KNOT_M_S
+    north = Maneuver.circulation(phi, speed, period, 0.0, "port", earth)
+    phys = HighLatitudeCompass.from_physical(compass, north)
+    p2_phys, Om2_phys, nu2_phys = float(phys.p2), float(phys.Omega0) ** 2, float(phys.nu2)
+    implied_2B = math.sqrt(
+        compass.pendulous_moment_N_m * compass.spring_stiffness_N_m / (P["p2"] * math.sin(phi) ** 2)
+    )
+    implied_mu = math.pi / 2 * math.sqrt(P["Omega0_sq"]) / omega
+    implied_speed = implied_mu * earth.equatorial_speed_m_s * math.cos(phi)
+    discrepancy = {
+        "p2_physical": p2_phys,
+        "Omega0_sq_physical": Om2_phys,
+        "nu2_physical": nu2_phys,
+        "p2_rel_diff": p2_phys / P["p2"] - 1,
+        "Omega0_sq_rel_diff": Om2_phys / P["Omega0_sq"] - 1,
+        "nu2_rel_diff": nu2_phys / P["nu2"] - 1,
+        "nu2_with_g_9.81_R_6380km": 9.81 / 6.38e6,
+        "implied_2B_gf_cm_s": implied_2B / GRAM_FORCE_CM_N_M,
+        "implied_speed_kn": implied_speed / KNOT_M_S,
+        "implied_mu": implied_mu,
+        "explanation": (
+            "nu^2: the paper's 0.15376e-5 is g/R with g = 9.81 m/s^2 and R = 6380 km "
+            f"(= {9.81 / 6.38e6:.5e}); ours uses standard gravity and the mean radius. "
+            f"p^2: Pl s/(2B sin phi)^2 with the printed Pl, s, 2B gives {p2_phys:.5e}, "
+            f"{100 * (p2_phys / P['p2'] - 1):+.2f}% off the printed 2.0300e-5; since sin^2(eps0) <= 1 "
+            "no choice of Earth constants closes the gap, which needs 2B = "
+            f"{implied_2B / GRAM_FORCE_CM_N_M:.4g} g cm s instead of the printed 21e4 "
+            "(a print/OCR slip of '21.5' or a different s): the printed matrix (4.16) is "
+            "reproduced from the printed p^2, so the paper computed with p^2 = 2.0300e-5. "
+            f"Omega0^2: (2/pi mu omega)^2 at 30 kn gives {Om2_phys:.5e} "
+            f"({100 * (Om2_phys / P['Omega0_sq'] - 1):+.2f}%); the printed value implies "
+            f"mu = {implied_mu:.5f}, a speed of {implied_speed / KNOT_M_S:.2f} kn with our R u cos(phi): "
+            "within the rounding of R, u, cos 80 deg and the knot of a 1959 hand computation."
+        ),
+    }
+    checks.append(
+        compare_rel(
+            "nu^2 = g/R",
+            "(2.4), sect. 4",
+            P["nu2"],
+            nu2_phys,
+            5e-3,
+            "differences of g, R between 1959 and today",
+            "see discrepancy",
+        )
+    )
+    checks.append(
+        compare_rel(
+            "nu^2 = g/R with g = 9.81 m/s^2, R = 6380 km",
+            "sect. 4",
+            P["nu2"],
+            9.81 / 6.38e6,
+            5e-5,
+            "5 printed digits: confirms the paper's constants",
+        )
+    )
+
+    # --- circulation started East vs North; exact vs simplified ----------------------------
+    with warnings.catch_warnings():
+        warnings.simplefilter(
+            "ignore"
+        )  # the printed compass violates (2.2) by 2.5%: recorded below
+        east = Maneuver.circulation(phi, speed, period, math.pi / 2, "port", earth)
+        s_n = solve_floquet(two_rotor_system(compass, north, "exact"), rtol=rtol)
+        s_e = solve_floquet(two_rotor_system(compass, east, "exact"), rtol=rtol)
+        d_ne = float(max(abs(s_n.A1 - s_e.A1), abs(s_n.A2 - s_e.A2)))
+        checks.append(
+            Check(
+                "A1, A2: circulation started East (3.1) vs North (sect. 4)",
+                "(3.4)/(3.5) vs (4.1)/(4.2)",
+                None,
+                d_ne,
+                d_ne < 1e-8,
+                "abs <= 1e-8 (a time shift of T/4: M is similar)",
+                d_ne,
+            )
+        )
+        lat_deg = np.array([70.0, 75.0, 80.0])
+        circ = Maneuver.circulation(np.radians(lat_deg), speed, period, 0.0, "port", earth)
+        forms = {
+            f: solve_floquet(two_rotor_system(compass, circ, f), rtol=rtol)
+            for f in ("simplified", "exact", "full")
+        }
+    hl_lat = HighLatitudeCompass.from_physical(compass, circ)
+    truncation = [
+        {
+            "latitude_deg": float(lat_deg[i]),
+            "mu": float(hl_lat.mu[i]),
+            **{f"A1_{f}": float(s.A1[i]) for f, s in forms.items()},
+            **{f"A2_{f}": float(s.A2[i]) for f, s in forms.items()},
+            "dA1_exact_minus_simplified": float(forms["exact"].A1[i] - forms["simplified"].A1[i]),
+            "dA2_exact_minus_simplified": float(forms["exact"].A2[i] - forms["simplified"].A2[i]),
+            **{f"stable_{f}": bool(s.stable[i]) for f, s in forms.items()},
+        }
+        for i in range(3)
+    ]
+
+    # --- sect. 5: swing-up over half a circulation -----------------------------------------
+    amp, t_amp = max_amplification(hl.system(), period / 2, weights=hl.energy_weights(), rtol=rtol)
+    growth = {
+        "interval_s": period / 2,
+        "max_amplification_energy_norm": float(amp),
+        "at_t_s": float(t_amp),
+        "first_approximation_exp_m_t": math.exp(float(fa.m) * period / 2),
+        "note": (
+            "largest ||x(t)||_W/||x(0)||_W over 0 <= t <= pi/omega and over all initial states, in "
+            "the norm W of energy_weights (conserved by the free oscillations, and by the whole "
+            "motion when p = nu); exp(m pi/omega) is the hyperbolic growth of the first "
+            "approximation (4.14)"
+        ),
+    }
+
+    # --- sect. 6: the remedy p = nu ---------------------------------------------------------
+    s_tuned = float(compass.schuler_tuned_stiffness(phi))
+    tuned = compass.with_stiffness(s_tuned)
+    p2_tuned = float(tuned.p2(math.sin(phi) ** 2))
+    Om2_grid = np.linspace(0.0, 4 * P["Omega0_sq"], 401)
+    b, c = characteristic_coefficients_constant(p2_tuned, nu2_phys, Om2_grid)
+    roots = biquadratic_roots(b, c)
+    max_real = float(np.max(np.abs(roots.real)))
+    hl_tuned = HighLatitudeCompass.from_physical(tuned, north)
+    sol_tuned = solve_floquet(hl_tuned.system(), rtol=rtol)
+    amp_tuned, _ = max_amplification(
+        hl_tuned.system(), period / 2, weights=hl_tuned.energy_weights(), rtol=rtol
+    )
+    checks.append(
+        Check(
+            "p = nu: no positive root of (4.10) for any Omega0",
+            "sect. 6, (4.10)",
+            0.0,
+            max_real,
+            max_real < 1e-9 * math.sqrt(p2_tuned),
+            "max |Re lambda| <= 1e-9 p over 0 <= Omega0^2 <= 4 x printed",
+            max_real,
+        )
+    )
+    amp_long, _ = max_amplification(
+        hl_tuned.system(), 10 * period, weights=hl_tuned.energy_weights(), samples=2400, rtol=rtol
+    )
+    checks.append(
+        Check(
+            "p = nu: ||x||_W conserved over 10 circulations",
+            "sect. 6",
+            1.0,
+            float(amp_long),
+            abs(float(amp_long) - 1) < 1e-8,
+            "abs <= 1e-8 (integration tolerance 1e-10 x 10 periods)",
+            abs(float(amp_long) - 1),
+        )
+    )
+    remedy = {
+        "verdict_3_8": sol_tuned.verdicts().item().name,
+        "krein_margin_A1sq_minus_4A2_plus_8": float(sol_tuned.A1**2 - 4 * (sol_tuned.A2 - 2)),
+        "bounded": bool(abs(float(amp_long) - 1) < 1e-8),
+        "note": (
+            "at p = nu the multipliers are double (A1^2 = 4(A2 - 2), the boundary of (3.8), so (3.8) "
+            "cannot decide), but the quadratic form ||W x||^2 is conserved for every Omega(t): the "
+            "motion is bounded and there is no swing-up, as sect. 6 states"
+        ),
+        "max_amplification_10_periods": float(amp_long),
+        "s_gf_cm": s_tuned / GRAM_FORCE_CM_N_M,
+        "s_N_m": s_tuned,
+        "p2": p2_tuned,
+        "nu2": nu2_phys,
+        "max_real_root_over_Omega0": max_real,
+        "A1": float(sol_tuned.A1),
+        "A2": float(sol_tuned.A2),
+        "half_circulation_amplification": float(amp_tuned),
+    }
+
+    return {
+        "paper": "koshlyakov1959",
+        "citation": CITATION,
+        "earth": {
+            "rate_rad_s": earth.rate_rad_s,
+            "radius_m": earth.radius_m,
+            "gravity_m_s2": earth.gravity_m_s2,
+        },
+        "latitude_deg": P["latitude_deg"],
+        "circulation_period_s": period,
+        "p2": P["p2"],
+        "Omega0_sq": P["Omega0_sq"],
+        "nu2": P["nu2"],
+        "mu": float(hl.mu),
+        "omega": omega,
+        "m": float(fa.m),
+        "q": float(fa.q),
+        "monodromy_first_approx": M1.tolist(),
+        "A1_first_approx": A1f,
+        "A2_first_approx": A2f,
+        "monodromy": sol.monodromy.matrix.tolist(),
+        "A1": A1,
+        "A2": A2,
+        "stable": bool(sol.stable),
+        "multipliers": [[float(r.real), float(r.imag)] for r in sol.multipliers],
+        "physical_parameters": {
+            "Pl_N_m": compass.pendulous_moment_N_m,
+            "s_N_m": compass.spring_stiffness_N_m,
+            "2B_N_m_s": compass.spin_momentum_N_m_s,
+            "speed_m_s": speed,
+            "tuning_ratio_2Bg_over_PlRu": float(compass.tuning_ratio),
+        },
+        "discrepancy": discrepancy,
+        "truncation_mu": truncation,
+        "half_circulation_growth": growth,
+        "remedy_p_equals_nu": remedy,
+        "checks": [ch.to_dict() for ch in checks],
+    }
