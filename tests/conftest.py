@@ -1,6 +1,8 @@
 import math
 
+import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
 
 from gyrodyn.reproduce.koshlyakov1959 import PUBLISHED
 
@@ -15,3 +17,17 @@ def paper():
         latitude_rad=math.radians(80.0),
         period_s=240.0,
     )
+
+
+def scipy_monodromy(A, period, method="DOP853", rtol=1e-12, atol=1e-14):
+    """Monodromy of x' = A(t) x by SciPy (independent of gyrodyn's engine), one point."""
+    n = np.asarray(A(0.0)).shape[-1]
+    sol = solve_ivp(
+        lambda t, y: (A(t) @ y.reshape(n, n)).ravel(),
+        (0.0, period),
+        np.eye(n).ravel(),
+        method=method,
+        rtol=rtol,
+        atol=atol,
+    )
+    return sol.y[:, -1].reshape(n, n)

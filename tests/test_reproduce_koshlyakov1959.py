@@ -7,9 +7,9 @@ import math
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
+from conftest import scipy_monodromy
 from gyrodyn.constants import EARTH
 from gyrodyn.models.two_rotor_gyrocompass import HighLatitudeCompass, tuned_matrix
 from gyrodyn.reproduce.koshlyakov1959 import PUBLISHED, reproduce_koshlyakov1959
@@ -72,18 +72,7 @@ def test_strela_integration_4_18(paper):
     assert round(float(sol.A2), 3) == 3.809
     assert bool(sol.stable)
     # second, independent integrator
-    ref = (
-        solve_ivp(
-            lambda t, y: (hl.matrix(t) @ y.reshape(4, 4)).ravel(),
-            (0, 240.0),
-            np.eye(4).ravel(),
-            method="Radau",
-            rtol=1e-11,
-            atol=1e-13,
-        )
-        .y[:, -1]
-        .reshape(4, 4)
-    )
+    ref = scipy_monodromy(hl.matrix, 240.0, method="Radau", rtol=1e-11, atol=1e-13)
     A1r, A2r = reciprocal_invariants(ref)
     assert abs(A1r - sol.A1) < 1e-6 and abs(A2r - sol.A2) < 1e-6  # Radau at 1e-11 over 240 s
 

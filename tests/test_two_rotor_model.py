@@ -5,9 +5,9 @@ import warnings
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
+from conftest import scipy_monodromy
 from gyrodyn.constants import EARTH, KNOT_M_S
 from gyrodyn.errors import ApproximationWarning, InputError, TuningWarning
 from gyrodyn.models.two_rotor_gyrocompass import (
@@ -243,18 +243,7 @@ def test_monodromy_vs_scipy_exact_form():
     circ = Maneuver.circulation(PHI, 30 * KNOT_M_S, 240.0, np.pi / 2)
     system = _quiet(two_rotor_system, compass, circ, "exact")
     sol = solve_floquet(system)
-    ref = (
-        solve_ivp(
-            lambda t, y: (system.matrix(t) @ y.reshape(4, 4)).ravel(),
-            (0, 240.0),
-            np.eye(4).ravel(),
-            method="DOP853",
-            rtol=1e-12,
-            atol=1e-14,
-        )
-        .y[:, -1]
-        .reshape(4, 4)
-    )
+    ref = scipy_monodromy(system.matrix, 240.0)
     np.testing.assert_allclose(sol.monodromy.matrix, ref, rtol=0, atol=1e-8 * np.abs(ref).max())
     A1, A2 = reciprocal_invariants(ref)
     assert lyapunov_region(A1, A2) == sol.stable

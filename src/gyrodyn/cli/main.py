@@ -41,7 +41,7 @@ def _emit(obj: dict, as_json: bool, table_fn) -> None:
     if as_json:
         typer.echo(json.dumps(obj, indent=2, allow_nan=False))
     else:
-        Console().print(table_fn(obj))
+        Console(width=None if sys.stdout.isatty() else 140).print(table_fn(obj))
 
 
 @app.command()
@@ -53,7 +53,7 @@ def reproduce(
     ] = None,
 ) -> None:
     """Reproduce every published number of the seed papers, side by side with ours."""
-    from gyrodyn.report.text import reproduction_table
+    from gyrodyn.report.text import reproduction_table, truncation_table
     from gyrodyn.reproduce import PAPERS
 
     names = list(PAPERS) if paper == "all" else [paper]
@@ -68,9 +68,11 @@ def reproduce(
     if as_json:
         typer.echo(json.dumps(payload, indent=2, allow_nan=False))
     else:
-        console = Console()
+        console = Console(width=None if sys.stdout.isatty() else 140)
         for r in results.values():
             console.print(reproduction_table(r))
+            if "truncation_mu" in r:
+                console.print(truncation_table(r["truncation_mu"]))
             if "discrepancy" in r:
                 console.print(
                     "[bold]Printed vs physical parameters:[/] " + r["discrepancy"]["explanation"]

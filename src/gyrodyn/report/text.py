@@ -58,3 +58,26 @@ def floquet_table(result: dict) -> Table:
     for k, v in rows:
         table.add_row(k, _fmt(v))
     return table
+
+
+def truncation_table(rows: list[dict]) -> Table:
+    """A1, A2 of the three forms per latitude: what the mu-truncation of (4.5) changes."""
+    table = Table(title="A1, A2 by form: simplified (4.5), exact (2.3)/(3.5), full (1.2)")
+    for col in (
+        "latitude",
+        "mu",
+        "A1 simpl.",
+        "A1 exact",
+        "A1 full",
+        "A2 simpl.",
+        "A2 exact",
+        "A2 full",
+    ):
+        table.add_column(col)
+    for r in rows:
+        table.add_row(
+            _fmt(r["latitude_deg"]),
+            f"{r['mu']:.4f}",
+            *(f"{r[f'A{i}_{f}']:.6f}" for i in (1, 2) for f in ("simplified", "exact", "full")),
+        )
+    return table

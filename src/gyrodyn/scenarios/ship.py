@@ -75,7 +75,9 @@ def _leg_state(tau, v0, c0, acc, rate):
 class Maneuver(ABC):
     """The velocity history of the suspension point over a spherical Earth.
 
-    Contract of a subclass:
+    Contract of a subclass (which implements ``_state``, ``batch_shape``, ``latitude0_rad``
+    and ``period_s``; ``velocity``, ``acceleration`` and ``latitude_rad`` derive from
+    ``_state``):
 
     1. ``velocity(t)`` returns ``(v_north, v_east)`` in m/s as arrays of shape
        ``batch_shape`` (broadcast with ``t``); ``t`` is in s, ``t >= 0``.
@@ -107,16 +109,22 @@ class Maneuver(ABC):
         """Period of the velocity history (s)."""
 
     @abstractmethod
+    def _state(self, t: ArrayLike) -> tuple[NDArray, NDArray, NDArray, NDArray, NDArray]:
+        """``(v_N, v_E, dv_N/dt, dv_E/dt, northward distance since t = 0)`` at ``t``."""
+
     def velocity(self, t: ArrayLike) -> tuple[NDArray, NDArray]:
         """``(v_north, v_east)`` at time ``t`` (m/s)."""
+        v_n, v_e, *_ = self._state(t)
+        return v_n, v_e
 
-    @abstractmethod
     def acceleration(self, t: ArrayLike) -> tuple[NDArray, NDArray]:
         """``(dv_north/dt, dv_east/dt)`` at time ``t`` (m/s^2)."""
+        _, _, a_n, a_e, _ = self._state(t)
+        return a_n, a_e
 
-    @abstractmethod
     def latitude_rad(self, t: ArrayLike) -> NDArray:
-        """Latitude of the ship at time ``t`` (rad)."""
+        """Latitude of the ship at time ``t`` (rad): d(latitude)/dt = v_N / R."""
+        return self.latitude0_rad + self._state(t)[4] / self.earth.radius_m
 
     # Named constructors -------------------------------------------------------------------
     @staticmethod
@@ -227,17 +235,6 @@ class SteadyTurn(Maneuver):
             0.0,
             self.turn_rate_rad_s,
         )
-
-    def velocity(self, t):
-        v_n, v_e, *_ = self._state(t)
-        return v_n, v_e
-
-    def acceleration(self, t):
-        _, _, a_n, a_e, _ = self._state(t)
-        return a_n, a_e
-
-    def latitude_rad(self, t):
-        return self._lat + self._state(t)[4] / self.earth.radius_m
 
 
 @dataclass(frozen=True)
@@ -387,14 +384,3 @@ class LegSequence(Maneuver):
         v_n, v_e, a_n, a_e, north = _leg_state(tau, v0, c0, acc, rate)
         cycle_north = tab["final"][2] if self.repeat else 0.0
         return v_n, v_e, a_n, a_e, n0 + north + cycles * cycle_north
-
-    def velocity(self, t):
-        v_n, v_e, *_ = self._state(t)
-        return v_n, v_e
-
-    def acceleration(self, t):
-        _, _, a_n, a_e, _ = self._state(t)
-        return a_n, a_e
-
-    def latitude_rad(self, t):
-        return self.initial_latitude_rad + self._state(t)[4] / self.earth.radius_m
