@@ -83,6 +83,19 @@ def _positive(value: ArrayLike, parameter: str, unit: str) -> NDArray:
     return arr
 
 
+def _check_transformable_latitude(latitude_rad: ArrayLike) -> None:
+    """The variables (2.1) and the coefficients tg/ctg(phi) of (2.3) need 0 < |phi| < 90 deg."""
+    phi = np.asarray(latitude_rad, dtype=float)
+    bad = ~np.isfinite(phi) | (np.abs(phi) >= math.pi / 2) | (phi == 0)
+    if np.any(bad):
+        raise InputError(
+            "latitude",
+            f"got {float(np.degrees(phi[bad].ravel()[0])):.6g} deg",
+            "0 < |latitude| < 90 deg for the transformed forms (2.3)/(4.5)",
+            "At the equator the transformation (2.1) is singular; use form='full'",
+        )
+
+
 @dataclass(frozen=True)
 class TwoRotorGyrocompass:
     """Parameters of a two-rotor gyrocompass (SI; arrays broadcast as parameter points).
@@ -358,14 +371,7 @@ class HighLatitudeCompass:
     omega_rad_s: ArrayLike
 
     def __post_init__(self) -> None:
-        phi = np.asarray(self.latitude_rad, dtype=float)
-        if np.any(~np.isfinite(phi) | (np.abs(phi) >= math.pi / 2) | (phi == 0)):
-            raise InputError(
-                "latitude",
-                f"got {np.degrees(phi).ravel()[0]:.6g} deg",
-                "0 < |latitude| < 90 deg for the transformed form (2.3)/(4.5)",
-                "At the equator the transformation (2.1) is singular; use form='full'",
-            )
+        _check_transformable_latitude(self.latitude_rad)
         _positive(self.nu2, "nu^2", "s^-2")
         _positive(self.p2, "p^2", "s^-2")
         _positive(self.omega_rad_s, "omega (circulation frequency)", "rad/s")
@@ -539,9 +545,7 @@ def two_rotor_system(
     period = _period_of(motion)
     phi0 = motion.latitude0_rad
     if form in ("simplified", "exact"):
-        HighLatitudeCompass(
-            phi0 if np.ndim(phi0) else float(phi0), e.rate_rad_s, 1.0, 1.0, 0.0, 1.0
-        )
+        _check_transformable_latitude(phi0)
         kappa = np.asarray(compass.tuning_ratio).ravel()
         worst = float(kappa[np.argmax(np.abs(kappa - 1))])
         if abs(worst - 1) > _TUNING_TOLERANCE:
