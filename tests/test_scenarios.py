@@ -251,18 +251,14 @@ def _darboux(m, t):
 # relative to the largest term (~ mu w): 1e-12 relative to that scale.
 
 
-def test_darboux_rate_east_started_is_3_5():
-    m = east_started()
-    got = _darboux(m, TS)
-    want = _omega_east_3_5(TS)
-    scale = np.max(np.abs(want))
-    np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * scale)
-
-
-def test_darboux_rate_north_started_is_4_2():
-    m = north_started()
-    got = _darboux(m, TS)
-    want = _omega_north_4_2(TS)
+@pytest.mark.parametrize(
+    ("maneuver", "formula"),
+    [(east_started, _omega_east_3_5), (north_started, _omega_north_4_2)],
+    ids=["east-started (3.5)", "north-started (4.2)"],
+)
+def test_darboux_rate_matches_paper(maneuver, formula):
+    got = _darboux(maneuver(), TS)
+    want = formula(TS)
     scale = np.max(np.abs(want))
     np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * scale)
 
