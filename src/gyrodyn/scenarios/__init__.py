@@ -1,8 +1,10 @@
 """Motion of the ship (the suspension point) over a rotating spherical Earth."""
 
+from gyrodyn.scenarios.file import Scenario, ScenarioError, load_scenario, parse_scenario
 from gyrodyn.scenarios.kinematics import (
     absolute_speed_m_s,
     darboux_rate_rad_s,
+    gyroframe_trihedron,
     simplified_darboux_rate_rad_s,
     speed_deviation_rad,
     speed_deviation_rate_rad_s,
@@ -13,9 +15,14 @@ __all__ = [
     "Leg",
     "LegSequence",
     "Maneuver",
+    "Scenario",
+    "ScenarioError",
     "SteadyTurn",
     "absolute_speed_m_s",
     "darboux_rate_rad_s",
+    "gyroframe_trihedron",
+    "load_scenario",
+    "parse_scenario",
     "simplified_darboux_rate_rad_s",
     "speed_deviation_rad",
     "speed_deviation_rate_rad_s",

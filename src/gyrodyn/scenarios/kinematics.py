@@ -19,6 +19,7 @@ from gyrodyn.constants.earth import EARTH, Earth
 __all__ = [
     "absolute_speed_m_s",
     "darboux_rate_rad_s",
+    "gyroframe_trihedron",
     "simplified_darboux_rate_rad_s",
     "speed_deviation_rad",
     "speed_deviation_rate_rad_s",
@@ -106,3 +107,40 @@ def simplified_darboux_rate_rad_s(
     ``-mu omega sin(omega t)``.
     """
     return np.asarray(a_north) / (earth.equatorial_speed_m_s * np.cos(latitude_rad))
+
+
+def gyroframe_trihedron(
+    latitude_rad: ArrayLike,
+    v_north: ArrayLike,
+    v_east: ArrayLike,
+    a_north: ArrayLike,
+    a_east: ArrayLike,
+    earth: Earth = EARTH,
+) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+    """Speed, its rate, heading and turn rate of Merkin's trihedron x0 y0 z0 (Merkin 1961).
+
+    Exact on the sphere (the latitude changes at v_N / R, eq. (4.1)):
+
+    * ``v = sqrt(v_N^2 + (v_E + R u cos(phi))^2)``, eq. (4.3);
+    * ``theta = atan2(v_N, v_E + R u cos(phi))``, the angle of x0 from East, eq. (4.4);
+    * ``omega = (u + lambda') sin(phi) + theta' = (v_E / R) tan(phi) + u sin(phi) + theta'``,
+      eq. (4.6), the trihedron's absolute rate about the vertical.
+
+    Returns
+    -------
+    v_m_s, v_dot_m_s2, theta_rad, omega_rad_s : ndarray
+        Broadcast over the inputs.
+    """
+    phi = np.asarray(latitude_rad, dtype=float)
+    v_n, v_e = np.asarray(v_north, dtype=float), np.asarray(v_east, dtype=float)
+    a_n, a_e = np.asarray(a_north, dtype=float), np.asarray(a_east, dtype=float)
+    east = _east_absolute(phi, v_e, earth)
+    # d/dt (R u cos phi) = -u sin(phi) v_N, since d(phi)/dt = v_N / R
+    east_dot = a_e - earth.rate_rad_s * np.sin(phi) * v_n
+    v_sq = v_n**2 + east**2
+    v = np.sqrt(v_sq)
+    v_dot = (v_n * a_n + east * east_dot) / v
+    theta = np.arctan2(v_n, east)
+    theta_dot = (a_n * east - v_n * east_dot) / v_sq
+    omega = v_e / earth.radius_m * np.tan(phi) + earth.rate_rad_s * np.sin(phi) + theta_dot
+    return v, v_dot, theta, omega

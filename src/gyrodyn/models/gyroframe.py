@@ -1,0 +1,509 @@
+"""Gyroframe / gyro-horizon-compass on a moving base (Merkin 1961; Ishlinsky 1956).
+
+The numeric model evaluates code generated from the symbolic derivation in
+:mod:`gyrodyn.models.gyroframe_derivation` (module ``_generated/gyroframe.py``); nothing of
+the equations is written here. State ``(alpha, beta, gamma, eps)`` in rad: the frame's
+azimuth, its two tilts (table (4.7)), and the gyros' angle from the frame's y axis (Fig. 2).
+Inputs along a voyage: the absolute speed v (m/s) of the suspension point, its rate dv/dt and
+the trihedron's rate omega (rad/s) about the vertical (eqs. (4.3), (4.6)).
+
+Everything is batched: parameters and states broadcast over leading axes.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.integrate import solve_ivp
+
+from gyrodyn.constants.earth import EARTH, Earth
+from gyrodyn.errors import InputError
+from gyrodyn.models._generated import gyroframe as _gen
+from gyrodyn.scenarios.kinematics import gyroframe_trihedron
+from gyrodyn.scenarios.ship import Maneuver
+
+__all__ = [
+    "STATE_NAMES",
+    "Gyroframe",
+    "GyroframeTrajectory",
+    "SimulationStatus",
+    "TrihedronMotion",
+    "simulate_gyroframe",
+]
+
+STATE_NAMES = ("alpha", "beta", "gamma", "epsilon")
+#: Distance from a singular configuration below which the equations are refused (rad).
+SINGULAR_TOLERANCE = 1e-6
+
+
+@dataclass(frozen=True)
+class Gyroframe:
+    """Two-gyro frame of Merkin 1961, Fig. 2, with the spring law (5.1).
+
+    Parameters
+    ----------
+    H_N_m_s : float
+        Spin angular momentum of each gyro, H1 = H2 = H (N m s).
+    mass_kg : float
+        Mass m of the frame with everything it carries (kg).
+    arm_m : float
+        Distance l of the centre of mass below the suspension point (m).
+    spring_scale : float
+        kappa: the spring torque is kappa times the design law (5.1); 1 is the design.
+    damping_N_m_s : tuple of 4 floats
+        Dissipation coefficients (a, b, c, d) of sect. 7 on alpha', beta', gamma', eps'.
+    earth : Earth
+        The attraction on the frame is ``F = m GM / R^2``.
+
+    Notes
+    -----
+    The defaults describe an illustrative instrument (the paper gives no numbers): with
+    H = 10 N m s, m = 10 kg, l = 3.75 mm the frame settles (2H cos(eps0) = m l v, (6.1)) for
+    absolute speeds below 2H/(m l) = 533 m/s, i.e. anywhere on the Earth at ship speeds.
+    """
+
+    H_N_m_s: float = 10.0
+    mass_kg: float = 10.0
+    arm_m: float = 3.75e-3
+    spring_scale: float = 1.0
+    damping_N_m_s: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+    earth: Earth = field(default=EARTH, repr=False)
+
+    def __post_init__(self) -> None:
+        for name, label in (
+            ("H_N_m_s", "H (gyro angular momentum)"),
+            ("mass_kg", "m (mass of the frame)"),
+            ("arm_m", "l (centre of mass below the suspension)"),
+            ("spring_scale", "spring scale kappa"),
+        ):
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+                raise InputError(label, f"got {value!r}", "a finite number > 0")
+        d = tuple(float(x) for x in self.damping_N_m_s)
+        if len(d) != 4 or not all(math.isfinite(x) and x >= 0 for x in d):
+            raise InputError(
+                "damping", f"got {self.damping_N_m_s!r}", "four finite numbers >= 0 (N m s)"
+            )
+        object.__setattr__(self, "damping_N_m_s", d)
+
+    # Parameters ----------------------------------------------------------------------------
+    @property
+    def attraction_N(self) -> float:
+        """F = m GM/R^2 (N), the Earth's attraction on the frame (4.15)."""
+        return self.mass_kg * self.earth.attraction_m_s2
+
+    @property
+    def max_speed_m_s(self) -> float:
+        """2H/(m l) (m/s): above this absolute speed (6.1) has no solution."""
+        return 2.0 * self.H_N_m_s / (self.mass_kg * self.arm_m)
+
+    def _params(self) -> tuple[float, ...]:
+        return (
+            self.H_N_m_s,
+            self.mass_kg,
+            self.arm_m,
+            self.attraction_N,
+            self.earth.radius_m,
+            self.spring_scale,
+        )
+
+    def cos_eps0(self, v_m_s: ArrayLike) -> NDArray:
+        """cos(eps0) = m l v / (2H), eq. (6.1)."""
+        return self.mass_kg * self.arm_m * np.asarray(v_m_s, dtype=float) / (2.0 * self.H_N_m_s)
+
+    def eps0_rad(self, v_m_s: ArrayLike) -> NDArray:
+        """Gyro angle eps0 (rad) of the horizon-compass motion at absolute speed v, (6.1).
+
+        Raises
+        ------
+        InputError
+            If ``m l v >= 2H``: the ship is too fast for the frame to settle.
+        """
+        c = self.cos_eps0(v_m_s)
+        if np.any(~np.isfinite(c)) or np.any(c >= 1.0) or np.any(c <= 0.0):
+            worst = float(np.max(np.asarray(v_m_s, dtype=float)))
+            raise InputError(
+                "speed",
+                f"cos(eps0) = m l v / (2H) = {float(np.max(c)):.6g} at absolute speed "
+                f"{worst:.6g} m/s (the ship is too fast for the frame to settle, eq. (6.1))",
+                f"0 < absolute speed < 2H/(m l) = {self.max_speed_m_s:.6g} m/s",
+                "Use gyros with a larger H, or a smaller m l",
+            )
+        return np.arccos(c)
+
+    def spring_torque_N_m(self, eps_rad: ArrayLike) -> NDArray:
+        """N(eps) = -kappa (4H^2/(m l R)) cos(eps) sin(eps) (N m), eq. (5.1)."""
+        eps = np.asarray(eps_rad, dtype=float)
+        H, m, arm, _, R, kappa = self._params()
+        return -kappa * 4.0 * H**2 / (m * arm * R) * np.cos(eps) * np.sin(eps)
+
+    def apparent_gravity_m_s2(self, v_m_s: ArrayLike) -> NDArray:
+        """(F - m v^2/R)/m (m/s^2): the paper's g in (6.7), exact at speed v."""
+        v = np.asarray(v_m_s, dtype=float)
+        return self.earth.attraction_m_s2 - v**2 / self.earth.radius_m
+
+    def nu_rad_s(self, v_m_s: ArrayLike) -> NDArray:
+        """Schuler frequency nu (rad/s) at which (6.6) changes sign: nu^2 = g_app / R, (6.7)."""
+        return np.sqrt(self.apparent_gravity_m_s2(v_m_s) / self.earth.radius_m)
+
+    def stability_margin_N(self, v_m_s: ArrayLike, omega_rad_s: ArrayLike) -> NDArray:
+        """Left side of (6.6), ``F - m v^2/R - m R omega^2`` (N); > 0: stable (sect. 6)."""
+        v, w = np.asarray(v_m_s, dtype=float), np.asarray(omega_rad_s, dtype=float)
+        m, R = self.mass_kg, self.earth.radius_m
+        return self.attraction_N - m * v**2 / R - m * R * w**2
+
+    # Equations -----------------------------------------------------------------------------
+    def equilibrium(self, v_m_s: ArrayLike) -> NDArray:
+        """State (0, 0, 0, eps0(v)) of the horizon-compass motion (sect. 5), shape (..., 4).
+
+        It exists for every v(t), omega(t) with the design spring (5.1) only: with kappa != 1
+        the second and fourth equations (4.17) ask for two different eps at omega != 0.
+        """
+        if self.spring_scale != 1.0:
+            raise InputError(
+                "spring scale",
+                f"kappa = {self.spring_scale:g}: alpha = beta = gamma = 0 is not a motion",
+                "kappa = 1 (the design law (5.1)) for equilibria, linearizations, V - V(0)",
+                "Simulate the mistuned frame instead",
+            )
+        eps0 = self.eps0_rad(v_m_s)
+        z = np.zeros_like(eps0)
+        return np.stack([z, z, z, eps0], axis=-1)
+
+    @staticmethod
+    def check_regular(state: ArrayLike, parameter: str = "state") -> None:
+        """Refuse configurations where the precession equations are singular.
+
+        ``det M = 16 H^4 sin^2(eps) cos^2(eps) cos^2(beta)`` (undamped): at cos(beta) = 0 the
+        frame is in gimbal lock, at sin(eps) = 0 the gyro axes coincide (no moment about the
+        casing axes can be balanced), at cos(eps) = 0 they are opposed (no angular momentum
+        along y).
+        """
+        s = np.asarray(state, dtype=float)
+        problems = []
+        if np.any(np.abs(np.cos(s[..., 1])) < SINGULAR_TOLERANCE):
+            problems.append("cos(beta) = 0: gimbal lock of the frame")
+        if np.any(np.abs(np.sin(s[..., 3])) < SINGULAR_TOLERANCE):
+            problems.append("sin(eps) = 0: the two gyro axes coincide")
+        if np.any(np.abs(np.cos(s[..., 3])) < SINGULAR_TOLERANCE):
+            problems.append("cos(eps) = 0: the gyro axes are opposed, no angular momentum on y")
+        if problems:
+            raise InputError(
+                parameter,
+                "; ".join(problems),
+                "|cos(beta)|, |sin(eps)|, |cos(eps)| > 1e-6",
+                "The precession equations (4.17) are singular there",
+            )
+
+    def matrix(self, state: ArrayLike) -> NDArray:
+        """Coefficient matrix M (N m s) of ``M q' = f`` (gyroscopic + damping), (..., 4, 4)."""
+        s = np.asarray(state, dtype=float)
+        return _gen.matrix(*np.moveaxis(s, -1, 0), *self._params(), *self.damping_N_m_s)
+
+    def forcing(self, state: ArrayLike, v: ArrayLike, v_dot: ArrayLike, omega: ArrayLike):
+        """Right-hand side f (N m) of ``M q' = f``, shape (..., 4)."""
+        s = np.asarray(state, dtype=float)
+        out = _gen.forcing(*np.moveaxis(s, -1, 0), v, v_dot, omega, *self._params())
+        return np.stack(out, axis=-1)
+
+    def velocities(
+        self, state: ArrayLike, v: ArrayLike, v_dot: ArrayLike, omega: ArrayLike
+    ) -> NDArray:
+        """Generalized velocities q' (rad/s) from ``M q' = f``, shape (..., 4)."""
+        M = self.matrix(state)
+        f = self.forcing(state, v, v_dot, omega)
+        M, f = np.broadcast_arrays(M, f[..., None])
+        return np.linalg.solve(M, f)[..., 0]
+
+    def first_integral_J(self, state: ArrayLike, v: ArrayLike, omega: ArrayLike) -> NDArray:
+        """V = Pi - T0 - R0 (J), eqs. (3.2), (6.4); constant when v, omega are (sect. 6)."""
+        s = np.asarray(state, dtype=float)
+        return _gen.first_integral(*np.moveaxis(s, -1, 0), v, 0.0, omega, *self._params())[0]
+
+    def perturbation_energy_J(self, state: ArrayLike, v: ArrayLike, omega: ArrayLike) -> NDArray:
+        """W = V - V(equilibrium) (J), the Lyapunov function (3.3).
+
+        Evaluated without V's constant term -m v^2/2 (which would cost eight digits).
+        """
+        s = np.asarray(state, dtype=float)
+        eq = self.equilibrium(v)
+        params = self._params()
+        here = _gen.first_integral_reduced(*np.moveaxis(s, -1, 0), v, 0.0, omega, *params)[0]
+        there = _gen.first_integral_reduced(*np.moveaxis(eq, -1, 0), v, 0.0, omega, *params)[0]
+        return here - there
+
+    def hessian(self, v: ArrayLike, omega: ArrayLike) -> NDArray:
+        """Hessian K of V at the equilibrium (J/rad^2), variables (alpha, beta, gamma, eps)."""
+        eq = self.equilibrium(v)
+        return _gen.first_integral_hessian(*np.moveaxis(eq, -1, 0), v, 0.0, omega, *self._params())
+
+    def quadratic_form(self, v: float, omega: float) -> dict[str, float]:
+        """Coefficients of ``W ~ x^T K x / 2`` by monomial, as in (6.5) (J/rad^2).
+
+        Keys ``alpha2``, ``beta2``, ``gamma2``, ``delta2`` for the squares and
+        ``alpha_beta``, ``alpha_gamma``, ... for the cross terms that do not vanish
+        (relative to the largest coefficient, below 1e-13).
+        """
+        K = np.asarray(self.hessian(v, omega), dtype=float)
+        names = ("alpha", "beta", "gamma", "delta")
+        scale = float(np.max(np.abs(K)))
+        out = {}
+        for i in range(4):
+            for j in range(i, 4):
+                c = K[i, i] / 2 if i == j else K[i, j]
+                if abs(c) > 1e-13 * scale:
+                    out[f"{names[i]}2" if i == j else f"{names[i]}_{names[j]}"] = float(c)
+        return out
+
+    def linearization(self, v: ArrayLike, omega: ArrayLike) -> NDArray:
+        """Matrix A of ``x' = A x`` about the equilibrium, for constant v and omega.
+
+        ``M0 x' = -K x`` with M0 the coefficient matrix at the equilibrium (gyroscopic plus
+        damping) and K the Hessian of V: the forcing is ``-grad V`` when v and omega are
+        constant (sect. 6). Shape (..., 4, 4).
+        """
+        M0 = self.matrix(self.equilibrium(v))
+        K = self.hessian(v, omega)
+        M0, K = np.broadcast_arrays(M0, K)
+        return -np.linalg.solve(M0, K)
+
+    def eigenvalues(self, v: ArrayLike, omega: ArrayLike) -> NDArray:
+        """Eigenvalues (1/s) of :meth:`linearization`, sorted by real part, shape (..., 4)."""
+        lam = np.linalg.eigvals(self.linearization(v, omega))
+        order = np.lexsort((lam.imag, lam.real), axis=-1)
+        return np.take_along_axis(lam, order, axis=-1)
+
+    def with_damping(self, damping_N_m_s: ArrayLike) -> Gyroframe:
+        """The same frame with dissipation (a, b, c, d) (N m s), sect. 7."""
+        d = np.broadcast_to(np.asarray(damping_N_m_s, dtype=float), (4,))
+        return Gyroframe(
+            self.H_N_m_s, self.mass_kg, self.arm_m, self.spring_scale, tuple(d), self.earth
+        )
+
+
+@dataclass(frozen=True)
+class TrihedronMotion:
+    """What the gyroframe needs of the voyage: v(t), dv/dt(t) and omega(t).
+
+    ``motion(t)`` returns ``(v_m_s, v_dot_m_s2, omega_rad_s)`` at the times ``t`` (s).
+    """
+
+    function: Callable[[NDArray], tuple[NDArray, NDArray, NDArray]]
+    description: str
+    constant: bool = False
+
+    def __call__(self, t: ArrayLike) -> tuple[NDArray, NDArray, NDArray]:
+        return self.function(np.asarray(t, dtype=float))
+
+    @classmethod
+    def steady(cls, v_m_s: float, omega_rad_s: float) -> TrihedronMotion:
+        """Constant speed and rate, the assumption of sect. 6."""
+
+        def fn(t):
+            shape = np.shape(t)
+            return np.full(shape, v_m_s), np.zeros(shape), np.full(shape, omega_rad_s)
+
+        return cls(fn, f"v = {v_m_s:.6g} m/s, omega = {omega_rad_s:.6g} rad/s", True)
+
+    @classmethod
+    def from_maneuver(cls, maneuver: Maneuver) -> TrihedronMotion:
+        """v, dv/dt, omega of a ship's manoeuvre, eqs. (4.3)-(4.6) (exact on the sphere)."""
+        if maneuver.batch_shape != ():
+            raise InputError("maneuver", f"batch shape {maneuver.batch_shape}", "a single voyage")
+
+        def fn(t):
+            v_n, v_e = maneuver.velocity(t)
+            a_n, a_e = maneuver.acceleration(t)
+            v, v_dot, _, omega = gyroframe_trihedron(
+                maneuver.latitude_rad(t), v_n, v_e, a_n, a_e, maneuver.earth
+            )
+            return v, v_dot, omega
+
+        return cls(fn, type(maneuver).__name__)
+
+
+class SimulationStatus(enum.Enum):
+    """How a simulation ended; each member's value is its message."""
+
+    COMPLETED = "integrated to the end"
+    GIMBAL_LOCK = "stopped: cos(beta) reached 0 (gimbal lock of the frame)"
+    GYROS_ALIGNED = "stopped: sin(eps) reached 0 (the two gyro axes coincide)"
+    GYROS_OPPOSED = "stopped: cos(eps) reached 0 (no angular momentum along y)"
+    FAILED = "stopped: the integrator failed"
+
+
+@dataclass(frozen=True)
+class GyroframeTrajectory:
+    """Time histories of a gyroframe simulation.
+
+    Attributes
+    ----------
+    t_s : ndarray, shape (n,)
+    state : ndarray, shape (n, 4)
+        ``(alpha, beta, gamma, eps)`` in rad.
+    v_m_s, v_dot_m_s2, omega_rad_s : ndarray, shape (n,)
+        The voyage's inputs at ``t_s``.
+    eps0_rad : ndarray, shape (n,)
+        The equilibrium gyro angle (6.1) at ``t_s``.
+    status : SimulationStatus
+    message : str
+    frame : Gyroframe
+    """
+
+    t_s: NDArray
+    state: NDArray
+    v_m_s: NDArray
+    v_dot_m_s2: NDArray
+    omega_rad_s: NDArray
+    eps0_rad: NDArray
+    status: SimulationStatus
+    message: str
+    frame: Gyroframe
+    description: str = ""
+
+    @property
+    def first_integral_J(self) -> NDArray:
+        """V (3.2) along the trajectory (J); conserved only for a steady motion."""
+        return self.frame.first_integral_J(self.state, self.v_m_s, self.omega_rad_s)
+
+    @property
+    def perturbation_energy_J(self) -> NDArray:
+        """W = V - V(equilibrium) (J) along the trajectory."""
+        return self.frame.perturbation_energy_J(self.state, self.v_m_s, self.omega_rad_s)
+
+    def to_xarray(self):
+        """The histories as an ``xarray.Dataset`` with units and sources in attrs."""
+        import xarray as xr
+
+        deg = np.degrees(self.state)
+        data = {
+            "alpha": (("t",), deg[:, 0], {"units": "deg", "long_name": "azimuth of the frame"}),
+            "beta": (("t",), deg[:, 1], {"units": "deg", "long_name": "tilt about the node x'"}),
+            "gamma": (("t",), deg[:, 2], {"units": "deg", "long_name": "tilt about the frame y"}),
+            "epsilon": (("t",), deg[:, 3], {"units": "deg", "long_name": "gyro angle from y"}),
+            "epsilon0": (
+                ("t",),
+                np.degrees(self.eps0_rad),
+                {"units": "deg", "long_name": "equilibrium gyro angle, Merkin 1961 (6.1)"},
+            ),
+            "v": (("t",), self.v_m_s, {"units": "m/s", "long_name": "absolute speed (4.3)"}),
+            "v_dot": (("t",), self.v_dot_m_s2, {"units": "m/s^2", "long_name": "dv/dt"}),
+            "omega": (
+                ("t",),
+                self.omega_rad_s,
+                {"units": "rad/s", "long_name": "trihedron rate about the vertical (4.6)"},
+            ),
+            "V": (
+                ("t",),
+                self.first_integral_J,
+                {"units": "J", "long_name": "first integral V = Pi - T0 - R0 (3.2)"},
+            ),
+        }
+        attrs = {
+            "model": "gyroframe, Merkin 1961 (PMM 25), Fig. 2",
+            "H_N_m_s": self.frame.H_N_m_s,
+            "mass_kg": self.frame.mass_kg,
+            "arm_m": self.frame.arm_m,
+            "spring_scale": self.frame.spring_scale,
+            "damping_N_m_s": list(self.frame.damping_N_m_s),
+            "status": self.status.name,
+            "message": self.message,
+            "voyage": self.description,
+        }
+        return xr.Dataset(data, coords={"t": ("t", self.t_s, {"units": "s"})}, attrs=attrs)
+
+
+def simulate_gyroframe(
+    frame: Gyroframe,
+    motion: TrihedronMotion | Maneuver,
+    duration_s: float,
+    *,
+    offsets_rad: ArrayLike = (0.0, 0.0, 0.0, 0.0),
+    n_output: int = 2001,
+    rtol: float = 1e-10,
+    atol: float = 1e-13,
+    method: str = "DOP853",
+) -> GyroframeTrajectory:
+    """Integrate the precession equations (4.17) along a voyage.
+
+    Parameters
+    ----------
+    frame : Gyroframe
+    motion : TrihedronMotion or Maneuver
+        The voyage; a Maneuver is turned into v, dv/dt, omega by eqs. (4.3)-(4.6).
+    duration_s : float
+        Length of the run (s), > 0.
+    offsets_rad : array_like, shape (4,)
+        Initial (alpha, beta, gamma, delta) with eps(0) = eps0(v(0)) + delta (rad); zero
+        starts the frame on the horizon-compass motion of sect. 5.
+    n_output : int
+        Number of equally spaced output times.
+    rtol, atol : float
+        Tolerances of the integrator (SciPy ``solve_ivp``); ``method`` names it.
+
+    Returns
+    -------
+    GyroframeTrajectory
+        Stops early (with its status) at a singular configuration.
+    """
+    if isinstance(motion, Maneuver):
+        motion = TrihedronMotion.from_maneuver(motion)
+    if not (math.isfinite(duration_s) and duration_s > 0):
+        raise InputError("duration", f"got {duration_s!r} s", "a finite time > 0 s")
+    t_out = np.linspace(0.0, duration_s, int(n_output))
+    v_out, vd_out, w_out = motion(t_out)
+    eps0_out = frame.eps0_rad(v_out)  # refuses a voyage too fast for the frame, with the time
+    offsets = np.asarray(offsets_rad, dtype=float)
+    if offsets.shape != (4,) or not np.all(np.isfinite(offsets)):
+        raise InputError("initial offsets", f"got {offsets_rad!r}", "four finite angles (rad)")
+    y0 = np.array([offsets[0], offsets[1], offsets[2], eps0_out[0] + offsets[3]])
+    frame.check_regular(y0, "initial state")
+
+    def rhs(t, y):
+        v, vd, w = motion(t)
+        return frame.velocities(y, v, vd, w)
+
+    def event(index, kind):
+        def ev(t, y):
+            return (np.cos if kind == "cos" else np.sin)(y[index])
+
+        ev.terminal = True
+        return ev
+
+    events = [event(1, "cos"), event(3, "sin"), event(3, "cos")]
+    sol = solve_ivp(
+        rhs, (0.0, duration_s), y0, method=method, t_eval=t_out, rtol=rtol, atol=atol,
+        events=events,
+    )  # fmt: skip
+    status = SimulationStatus.COMPLETED
+    if sol.status == 1:
+        hit = next(k for k, te in enumerate(sol.t_events) if len(te))
+        status = (
+            SimulationStatus.GIMBAL_LOCK,
+            SimulationStatus.GYROS_ALIGNED,
+            SimulationStatus.GYROS_OPPOSED,
+        )[hit]
+        message = f"{status.value} at t = {sol.t_events[hit][0]:.6g} s"
+    elif sol.status < 0:
+        status = SimulationStatus.FAILED
+        message = f"{status.value}: {sol.message}"
+    else:
+        message = status.value
+    n = sol.t.size
+    return GyroframeTrajectory(
+        t_s=sol.t,
+        state=sol.y.T,
+        v_m_s=v_out[:n],
+        v_dot_m_s2=vd_out[:n],
+        omega_rad_s=w_out[:n],
+        eps0_rad=eps0_out[:n],
+        status=status,
+        message=message,
+        frame=frame,
+        description=motion.description,
+    )

@@ -1,0 +1,734 @@
+"""Voyage scenario files: a ship's manoeuvres written in TOML, read into a :class:`LegSequence`.
+
+A scenario file gives the start of the voyage and a list of legs; every quantity is a quoted
+string with its unit (``"30 kn"``, ``"4 min"``, ``"80 deg"``, ``"0.5 deg/s"``,
+``"0.1 m/s^2"``). Courses are navigational (from North towards East); a turn to port
+decreases the course. Example::
+
+    name = "North-South run at 80 deg with a circulation"   # optional
+    description = "..."                                       # optional
+
+    [start]
+    latitude = "80 deg"
+    speed = "20 kn"
+    course = "0 deg"
+
+    [[legs]]
+    kind = "straight"           # hold course and speed
+    duration = "30 min"
+
+    [[legs]]
+    kind = "circulation"        # full turning circles at constant speed
+    period = "4 min"            # time of one circle
+    direction = "port"          # or "starboard"
+    count = 1                   # optional, > 0, may be fractional; default 1
+
+    [[legs]]
+    kind = "turn"               # to a new course, or by an angle
+    to_course = "180 deg"       # or by_angle = "-90 deg" (negative to port); exactly one
+    rate = "1 deg/s"            # magnitude, or duration = "3 min"; exactly one
+    direction = "starboard"     # with to_course: "port", "starboard" or "shortest" (default)
+
+    [[legs]]
+    kind = "speed"              # speed change at constant acceleration
+    to_speed = "10 kn"          # or by = "-5 kn"; exactly one
+    acceleration = "0.05 m/s^2" # magnitude, or duration = "2 min"; exactly one
+
+    [options]                   # optional
+    repeat = false              # repeat the legs periodically (they must then close)
+    duration = "2 h"            # total simulation time; default: the sum of the legs
+
+:func:`load_scenario` and :func:`parse_scenario` check the whole file and report every problem
+found at once in one :class:`ScenarioError`; key paths count the legs from 0 (``legs[0]`` is
+the first ``[[legs]]`` table).
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+import pint
+
+from gyrodyn.constants.earth import EARTH, Earth
+from gyrodyn.errors import InputError
+from gyrodyn.scenarios.ship import Leg, LegSequence
+from gyrodyn.units import parse_quantity, registry
+
+__all__ = ["Scenario", "ScenarioError", "load_scenario", "parse_scenario"]
+
+_KNOT_M_S = 1852.0 / 3600.0
+_ANGLE_TOL_RAD = 1e-9  # courses closer than this are "the same course"
+_TWO_PI = 2.0 * math.pi
+
+_TOP_KEYS = ("name", "description", "start", "legs", "options")
+_START_KEYS = ("latitude", "speed", "course")
+_OPTION_KEYS = ("repeat", "duration")
+_LEG_KEYS: dict[str, tuple[str, ...]] = {
+    "straight": ("kind", "duration"),
+    "circulation": ("kind", "period", "direction", "count"),
+    "turn": ("kind", "to_course", "by_angle", "rate", "duration", "direction"),
+    "speed": ("kind", "to_speed", "by", "acceleration", "duration"),
+}
+
+# Quantity kinds that gyrodyn.units does not know: (SI unit, example spelling).
+_EXTRA_KINDS: dict[str, tuple[str, str]] = {
+    "acceleration": ("meter / second ** 2", "0.05 m/s^2 or 0.1 kn/s"),
+    "turn_rate": ("radian / second", "1 deg/s or 0.0175 rad/s"),
+}
+
+
+class ScenarioError(InputError):
+    """A scenario file with one or more problems; all of them are listed.
+
+    Parameters
+    ----------
+    source : str
+        The file name (or ``"<string>"``).
+    problems : list of str
+        One line per problem, each naming the file, the key path (e.g. ``legs[2].rate``),
+        what is wrong and what is allowed.
+
+    Attributes
+    ----------
+    problems : list of str
+        The problems found.
+    """
+
+    def __init__(self, source: str, problems: list[str]) -> None:
+        self.source = source
+        self.problems = list(problems)
+        n = len(self.problems)
+        super().__init__(
+            source,
+            f"{n} problem{'' if n == 1 else 's'} in the scenario",
+            "see the list below",
+        )
+
+    def __str__(self) -> str:
+        n = len(self.problems)
+        header = (
+            f"{self.source}: {n} problem{'' if n == 1 else 's'} in the scenario file "
+            "(legs are counted from 0):"
+        )
+        return "\n".join([header, *(f"  - {p}" for p in self.problems)])
+
+    def __reduce__(self):
+        return (type(self), (self.source, self.problems))
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A voyage read from a scenario file.
+
+    Attributes
+    ----------
+    name : str
+        The scenario's name (the file's stem when the file gives none).
+    description : str
+        Free text ("" when the file gives none).
+    maneuver : LegSequence
+        The velocity history of the ship.
+    duration_s : float
+        Total simulation time (s): ``options.duration``, or else the sum of the legs.
+    source : str
+        The file the scenario was read from, or ``"<string>"``.
+    legs_summary : tuple of str
+        One readable line per leg, e.g. ``"turn to port by 90 deg in 90 s"``.
+    """
+
+    name: str
+    description: str
+    maneuver: LegSequence
+    duration_s: float
+    source: str
+    legs_summary: tuple[str, ...]
+
+
+class _Problems:
+    """Collects the problems of one file, each formatted like an :class:`InputError`."""
+
+    def __init__(self, source: str) -> None:
+        self.source = source
+        self.items: list[str] = []
+
+    def add(self, path: str, problem: str, allowed: str, hint: str = "") -> None:
+        text = f"{self.source}: {path}: {problem}; allowed: {allowed}"
+        if hint:
+            text += f". {hint}"
+        self.items.append(text)
+
+    def add_error(self, path: str, exc: InputError) -> None:
+        self.add(path, exc.problem, exc.allowed, exc.hint)
+
+
+def _parse_extra_quantity(text: str | float | int, kind: str, parameter: str) -> float:
+    """Parse an acceleration (to m/s^2) or a turn rate (to rad/s), like ``parse_quantity``."""
+    si_unit, example = _EXTRA_KINDS[kind]
+    if isinstance(text, int | float):
+        raise InputError(
+            parameter,
+            f"the number {text!r} has no unit",
+            f"a quantity in {si_unit} or a compatible unit",
+            f"Write it with its unit, e.g. {example}",
+        )
+    raw = str(text).strip()
+    ureg = registry()
+    try:
+        q = ureg.Quantity(raw)
+    except Exception as exc:  # pint raises several unrelated types for bad text
+        raise InputError(
+            parameter,
+            f"cannot read {raw!r} as a quantity ({exc})",
+            f"a number with a unit, e.g. {example}",
+        ) from None
+    if not isinstance(q, pint.Quantity) or q.unitless:
+        raise InputError(
+            parameter,
+            f"{raw!r} has no unit",
+            f"a quantity in {si_unit} or a compatible unit",
+            f"Write it with its unit, e.g. {example}",
+        )
+    try:
+        value = float(q.to(si_unit).magnitude)
+    except pint.DimensionalityError:
+        raise InputError(
+            parameter,
+            f"{raw!r} has dimension {q.dimensionality}, not that of {si_unit}",
+            f"a quantity convertible to {si_unit}",
+            f"e.g. {example}",
+        ) from None
+    if kind == "turn_rate" and "radian" not in str(q.to_root_units().units):
+        # pint takes the radian as dimensionless: "1 Hz" would silently become 1 rad/s
+        raise InputError(
+            parameter,
+            f"{raw!r} has no angle in its unit",
+            "an angle per time, e.g. deg/s, rad/s or rpm",
+            f"Write e.g. {example}",
+        )
+    return value
+
+
+_EXAMPLES = {
+    "angle": "80 deg",
+    "speed": "30 kn",
+    "time": "4 min",
+    "acceleration": "0.05 m/s^2",
+    "turn_rate": "1 deg/s",
+}
+
+
+def _quantity(problems: _Problems, table: dict, key: str, path: str, kind: str) -> float | None:
+    """The quantity ``table[key]`` in SI units, or None (with a problem recorded) if bad."""
+    value = table[key]
+    where = f"{path}.{key}"
+    if isinstance(value, bool) or not isinstance(value, str | int | float):
+        problems.add(
+            where,
+            f"got {value!r} ({type(value).__name__})",
+            f"a quoted quantity with its unit, e.g. {key} = {_EXAMPLES[kind]!r}",
+        )
+        return None
+    try:
+        if kind in _EXTRA_KINDS:
+            result = _parse_extra_quantity(value, kind, where)
+        else:
+            result = parse_quantity(value, kind, where)
+    except InputError as exc:
+        problems.add_error(where, exc)
+        return None
+    if not math.isfinite(result):
+        problems.add(where, f"{value!r} is not finite", "a finite quantity")
+        return None
+    return result
+
+
+def _positive(
+    problems: _Problems, table: dict, key: str, path: str, kind: str, what: str
+) -> float | None:
+    """A quantity that must be > 0 (a duration, a period, a magnitude)."""
+    value = _quantity(problems, table, key, path, kind)
+    if value is not None and value <= 0:
+        problems.add(
+            f"{path}.{key}",
+            f"got {table[key]!r}",
+            f"{what} > 0",
+            "Give a magnitude; the direction is set by other keys"
+            if kind in ("turn_rate", "acceleration")
+            else "",
+        )
+        return None
+    return value
+
+
+def _check_keys(problems: _Problems, table: dict, known: tuple[str, ...], path: str, what: str):
+    """Record every key of ``table`` that is not in ``known``, suggesting the closest one."""
+    for key in table:
+        if key in known:
+            continue
+        close = difflib.get_close_matches(str(key), known, n=1, cutoff=0.6)
+        hint = f"Did you mean {close[0]!r}?" if close else ""
+        where = f"{path}.{key}" if path else str(key)
+        problems.add(where, f"unknown key {what}", "keys " + ", ".join(known), hint)
+
+
+def _exactly_one(
+    problems: _Problems, table: dict, keys: tuple[str, str], path: str, allowed: str
+) -> str | None:
+    """Which one of two alternative keys is given, or None (with a problem) if both/neither."""
+    given = [k for k in keys if k in table]
+    if len(given) == 1:
+        return given[0]
+    a, b = keys
+    if given:
+        problems.add(path, f"both {a!r} and {b!r} are given", f"exactly one of them ({allowed})")
+    else:
+        problems.add(path, f"neither {a!r} nor {b!r} is given", f"exactly one of them ({allowed})")
+    return None
+
+
+def _require_table(problems: _Problems, data: dict, key: str, what: str) -> dict | None:
+    value = data[key]
+    if not isinstance(value, dict):
+        problems.add(key, f"got {value!r}, not a table", f"a [{key}] table with {what}")
+        return None
+    return value
+
+
+def _course_deg(course_rad: float) -> float:
+    deg = math.degrees(course_rad) % 360.0
+    return 0.0 if math.isclose(deg, 360.0, abs_tol=1e-9) else deg + 0.0
+
+
+def _signed_angle(current: float, target: float, direction: str) -> float:
+    """Turn (rad) from ``current`` to ``target`` course, to ``direction``.
+
+    port: in (-2 pi, 0]; starboard: in [0, 2 pi); shortest: in (-pi, pi] (an exact
+    half-turn goes to starboard). Differences within ``_ANGLE_TOL_RAD`` of a whole number of
+    turns are returned as 0.
+    """
+    if direction == "port":
+        angle = -((current - target) % _TWO_PI)
+    elif direction == "starboard":
+        angle = (target - current) % _TWO_PI
+    else:
+        angle = math.remainder(target - current, _TWO_PI)
+        if angle <= -math.pi:
+            angle += _TWO_PI
+    if abs(math.remainder(angle, _TWO_PI)) < _ANGLE_TOL_RAD:
+        return 0.0
+    return angle
+
+
+def _direction(problems: _Problems, leg: dict, path: str, allowed: tuple[str, ...]) -> str | None:
+    value = leg["direction"]
+    if value in allowed:
+        return value
+    close = difflib.get_close_matches(str(value), allowed, n=1, cutoff=0.6)
+    problems.add(
+        f"{path}.direction",
+        f"got {value!r}",
+        " or ".join(repr(a) for a in allowed),
+        f"Did you mean {close[0]!r}?" if close else "",
+    )
+    return None
+
+
+class _State:
+    """Course (rad) and speed (m/s) at the start of the next leg; None where unknown."""
+
+    def __init__(self, course: float | None, speed: float | None) -> None:
+        self.course = course
+        self.speed = speed
+
+
+def _missing(problems: _Problems, path: str, key: str, allowed: str) -> None:
+    problems.add(f"{path}.{key}", "missing", allowed)
+
+
+def _straight_leg(problems, leg, path, state):
+    duration = (
+        _positive(problems, leg, "duration", path, "time", "duration")
+        if "duration" in leg
+        else _missing(problems, path, "duration", "a duration, e.g. duration = '30 min'")
+    )
+    if duration is None:
+        return None
+    return Leg.straight(duration), f"straight for {duration:.6g} s"
+
+
+def _circulation_leg(problems, leg, path, state):
+    period = (
+        _positive(problems, leg, "period", path, "time", "period")
+        if "period" in leg
+        else _missing(problems, path, "period", "the time of one circle, e.g. period = '4 min'")
+    )
+    direction = (
+        _direction(problems, leg, path, ("port", "starboard"))
+        if "direction" in leg
+        else _missing(problems, path, "direction", "'port' or 'starboard'")
+    )
+    count = 1.0
+    if "count" in leg:
+        raw = leg["count"]
+        if (
+            isinstance(raw, bool)
+            or not isinstance(raw, int | float)
+            or not math.isfinite(raw)
+            or raw <= 0
+        ):
+            problems.add(
+                f"{path}.count",
+                f"got {raw!r}",
+                "a positive number of circles without unit (may be fractional, e.g. 0.5)",
+            )
+            count = None
+        else:
+            count = float(raw)
+    if direction is None or count is None:
+        state.course = None
+    elif state.course is not None:
+        sign = -1.0 if direction == "port" else 1.0
+        state.course += sign * _TWO_PI * count
+    if period is None or direction is None or count is None:
+        return None
+    sign = -1.0 if direction == "port" else 1.0
+    summary = (
+        f"circulation to {direction}, period {period:.6g} s, "
+        f"{count:g} circle{'' if count == 1 else 's'} in {count * period:.6g} s"
+    )
+    return Leg(count * period, turn_rate_rad_s=sign * _TWO_PI / period), summary
+
+
+def _turn_leg(problems, leg, path, state):
+    course_before = state.course
+    which = _exactly_one(
+        problems, leg, ("to_course", "by_angle"), path, "the course to turn to, or the angle"
+    )
+    timing = _exactly_one(
+        problems, leg, ("rate", "duration"), path, "a rate of turn, or the time of the turn"
+    )
+    angle: float | None = None
+    direction = "shortest"
+    if "direction" in leg:
+        direction = _direction(problems, leg, path, ("port", "starboard", "shortest"))
+    if which == "to_course":
+        target = _quantity(problems, leg, "to_course", path, "angle")
+        if target is not None and direction is not None and course_before is not None:
+            angle = _signed_angle(course_before, target, direction)
+            if angle == 0.0:
+                problems.add(
+                    f"{path}.to_course",
+                    f"already on that course ({_course_deg(target):.6g} deg) at the start of "
+                    "this leg",
+                    "a course different from the current one",
+                    "Remove the leg, or use by_angle = '360 deg' for a full circle",
+                )
+                angle = None
+    elif which == "by_angle":
+        angle = _quantity(problems, leg, "by_angle", path, "angle")
+        if angle is not None and abs(angle) < _ANGLE_TOL_RAD:
+            problems.add(f"{path}.by_angle", "a zero angle", "a non-zero angle (negative to port)")
+            angle = None
+        if (
+            angle is not None
+            and direction in ("port", "starboard")
+            and (angle < 0) != (direction == "port")
+        ):
+            problems.add(
+                f"{path}.direction",
+                f"{direction!r} contradicts by_angle = {leg['by_angle']!r}",
+                "with by_angle, a direction that agrees with its sign (negative to port), "
+                "or no direction",
+            )
+            angle = None
+    state.course = None if angle is None or course_before is None else course_before + angle
+    duration: float | None = None
+    if timing == "rate":
+        rate = _positive(problems, leg, "rate", path, "turn_rate", "rate of turn")
+        if rate is not None and angle is not None:
+            duration = abs(angle) / rate
+    elif timing == "duration":
+        duration = _positive(problems, leg, "duration", path, "time", "duration")
+    if angle is None or duration is None or course_before is None:
+        return None
+    side = "port" if angle < 0 else "starboard"
+    summary = f"turn to {side} by {abs(math.degrees(angle)):.6g} deg"
+    if which == "to_course":
+        summary += f" to course {_course_deg(course_before + angle):.6g} deg"
+    summary += f" in {duration:.6g} s"
+    return Leg.turn(angle, duration), summary
+
+
+def _speed_leg(problems, leg, path, state):
+    speed_before = state.speed
+    which = _exactly_one(problems, leg, ("to_speed", "by"), path, "the new speed, or the change")
+    timing = _exactly_one(
+        problems,
+        leg,
+        ("acceleration", "duration"),
+        path,
+        "the magnitude of the acceleration, or the time of the change",
+    )
+    delta: float | None = None
+    if which == "to_speed":
+        target = _quantity(problems, leg, "to_speed", path, "speed")
+        if target is not None and target < 0:
+            problems.add(f"{path}.to_speed", f"got {leg['to_speed']!r}", "a speed >= 0")
+            target = None
+        if target is not None and speed_before is not None:
+            delta = target - speed_before
+    elif which == "by":
+        delta = _quantity(problems, leg, "by", path, "speed")
+    if delta is not None and speed_before is not None:
+        if abs(delta) <= 1e-12 * max(1.0, speed_before):
+            key = which
+            problems.add(
+                f"{path}.{key}",
+                f"already at that speed ({speed_before / _KNOT_M_S:.6g} kn) at the start of "
+                "this leg",
+                "a speed change different from zero",
+            )
+            delta = None
+        elif speed_before + delta < -1e-12:
+            problems.add(
+                f"{path}.by",
+                f"the speed falls to {(speed_before + delta) / _KNOT_M_S:.6g} kn "
+                f"({speed_before + delta:.6g} m/s)",
+                f"a change >= {-speed_before / _KNOT_M_S:.6g} kn, so that the speed stays >= 0",
+            )
+            delta = None
+    state.speed = None if delta is None or speed_before is None else speed_before + delta
+    duration: float | None = None
+    if timing == "acceleration":
+        acc = _positive(problems, leg, "acceleration", path, "acceleration", "acceleration")
+        if acc is not None and delta is not None:
+            duration = abs(delta) / acc
+    elif timing == "duration":
+        duration = _positive(problems, leg, "duration", path, "time", "duration")
+    if delta is None or duration is None or speed_before is None:
+        return None
+    summary = (
+        f"speed change by {delta / _KNOT_M_S:+.6g} kn to "
+        f"{(speed_before + delta) / _KNOT_M_S:.6g} kn in {duration:.6g} s"
+    )
+    return Leg.change_speed(delta, duration), summary
+
+
+_LEG_BUILDERS = {
+    "straight": _straight_leg,
+    "circulation": _circulation_leg,
+    "turn": _turn_leg,
+    "speed": _speed_leg,
+}
+
+
+def _read_start(problems: _Problems, data: dict) -> tuple[float | None, ...]:
+    allowed_start = "a [start] table with latitude, speed and course"
+    if "start" not in data:
+        problems.add("start", "missing", allowed_start)
+        return None, None, None
+    start = _require_table(problems, data, "start", "latitude, speed and course")
+    if start is None:
+        return None, None, None
+    _check_keys(problems, start, _START_KEYS, "start", "in [start]")
+    values: dict[str, float | None] = {}
+    kinds = {"latitude": "angle", "speed": "speed", "course": "angle"}
+    examples = {"latitude": "80 deg", "speed": "20 kn", "course": "0 deg"}
+    for key in _START_KEYS:
+        if key not in start:
+            _missing(problems, "start", key, f"e.g. {key} = {examples[key]!r}")
+            values[key] = None
+            continue
+        values[key] = _quantity(problems, start, key, "start", kinds[key])
+    lat, speed = values["latitude"], values["speed"]
+    if lat is not None and abs(lat) >= math.pi / 2:
+        problems.add(
+            "start.latitude",
+            f"got {start['latitude']!r}",
+            "-90 deg < latitude < 90 deg",
+            "At the pole the meridian, and with it the gyrocompass's North, is undefined",
+        )
+        values["latitude"] = None
+    if speed is not None and speed < 0:
+        problems.add("start.speed", f"got {start['speed']!r}", "a speed >= 0")
+        values["speed"] = None
+    return values["latitude"], values["speed"], values["course"]
+
+
+def _read_options(problems: _Problems, data: dict) -> tuple[bool, float | None]:
+    if "options" not in data:
+        return False, None
+    options = _require_table(problems, data, "options", "repeat and/or duration")
+    if options is None:
+        return False, None
+    _check_keys(problems, options, _OPTION_KEYS, "options", "in [options]")
+    repeat = options.get("repeat", False)
+    if not isinstance(repeat, bool):
+        problems.add("options.repeat", f"got {repeat!r}", "true or false")
+        repeat = False
+    duration = None
+    if "duration" in options:
+        duration = _positive(problems, options, "duration", "options", "time", "duration")
+    return repeat, duration
+
+
+def _read_legs(problems: _Problems, data: dict, state: _State) -> tuple[list[Leg], list[str], bool]:
+    """The legs, their summaries, and whether every leg was read without a problem."""
+    allowed = "one or more [[legs]] tables"
+    if "legs" not in data:
+        problems.add("legs", "missing", allowed)
+        return [], [], False
+    raw_legs = data["legs"]
+    if isinstance(raw_legs, dict):
+        problems.add("legs", "a single [legs] table", allowed, "Write [[legs]], not [legs]")
+        return [], [], False
+    if not isinstance(raw_legs, list) or not all(isinstance(x, dict) for x in raw_legs):
+        problems.add("legs", f"got {raw_legs!r}", allowed)
+        return [], [], False
+    if not raw_legs:
+        problems.add("legs", "the list of legs is empty", allowed)
+        return [], [], False
+    legs: list[Leg] = []
+    summaries: list[str] = []
+    complete = True
+    kinds = tuple(_LEG_KEYS)
+    for k, leg in enumerate(raw_legs):
+        path = f"legs[{k}]"
+        kind = leg.get("kind")
+        if kind not in _LEG_KEYS:
+            if kind is None:
+                problems.add(f"{path}.kind", "missing", "kind = " + ", ".join(map(repr, kinds)))
+            else:
+                close = difflib.get_close_matches(str(kind), kinds, n=1, cutoff=0.6)
+                problems.add(
+                    f"{path}.kind",
+                    f"unknown kind {kind!r}",
+                    ", ".join(map(repr, kinds)),
+                    f"Did you mean {close[0]!r}?" if close else "",
+                )
+            state.course = state.speed = None
+            complete = False
+            continue
+        _check_keys(problems, leg, _LEG_KEYS[kind], path, f"for a {kind!r} leg")
+        before = len(problems.items)
+        built = _LEG_BUILDERS[kind](problems, leg, path, state)
+        if built is None or len(problems.items) > before:
+            complete = False
+            continue
+        legs.append(built[0])
+        summaries.append(built[1])
+    return legs, summaries, complete
+
+
+def parse_scenario(text: str, source: str = "<string>", *, earth: Earth = EARTH) -> Scenario:
+    """Read a scenario from TOML text.
+
+    Parameters
+    ----------
+    text : str
+        The scenario in TOML (see the module docstring for the format).
+    source : str, optional
+        Where the text came from, for the messages; default ``"<string>"``.
+    earth : Earth, optional
+        The Earth model of the manoeuvre.
+
+    Returns
+    -------
+    Scenario
+
+    Raises
+    ------
+    ScenarioError
+        Listing every problem found: TOML syntax, unknown or missing keys, quantities without
+        or with wrong units, values out of range, a speed falling below zero, a repeated
+        sequence that does not close on its course and speed.
+    """
+    problems = _Problems(source)
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        problems.add(
+            "TOML syntax",
+            str(exc),
+            "valid TOML",
+            'Quantities with units are quoted strings, e.g. duration = "30 min"',
+        )
+        raise ScenarioError(source, problems.items) from None
+
+    _check_keys(problems, data, _TOP_KEYS, "", "at the top level")
+    texts = {}
+    for key in ("name", "description"):
+        value = data.get(key, "")
+        if not isinstance(value, str):
+            problems.add(key, f"got {value!r}", "a quoted string")
+            value = ""
+        texts[key] = value
+    latitude, speed, course = _read_start(problems, data)
+    state = _State(course, speed)
+    legs, summaries, complete = _read_legs(problems, data, state)
+    repeat, duration = _read_options(problems, data)
+
+    if repeat and complete and state.course is not None and state.speed is not None:
+        dcourse = math.remainder(state.course - course, _TWO_PI)
+        if abs(state.speed - speed) > 1e-9 * max(1.0, speed) or abs(dcourse) > 1e-9:
+            problems.add(
+                "options.repeat",
+                f"the legs end at {state.speed / _KNOT_M_S:.6g} kn on course "
+                f"{_course_deg(state.course):.6g} deg, but start at {speed / _KNOT_M_S:.6g} kn "
+                f"on course {_course_deg(course):.6g} deg",
+                "repeated legs that end on the initial course (mod 360 deg) and speed",
+                "Add a turn or speed leg that closes the cycle, or set repeat = false",
+            )
+    maneuver = None
+    if not problems.items:
+        try:
+            maneuver = LegSequence(latitude, speed, course, tuple(legs), repeat, earth)
+        except InputError as exc:
+            path = "options.repeat" if exc.parameter == "repeat" else exc.parameter
+            problems.add_error(path, exc)
+    if problems.items:
+        raise ScenarioError(source, problems.items)
+    assert maneuver is not None
+    name = texts["name"] or (Path(source).stem if source != "<string>" else "scenario")
+    return Scenario(
+        name=name,
+        description=texts["description"],
+        maneuver=maneuver,
+        duration_s=maneuver.duration_s if duration is None else duration,
+        source=source,
+        legs_summary=tuple(summaries),
+    )
+
+
+def load_scenario(path: str | Path, *, earth: Earth = EARTH) -> Scenario:
+    """Read a scenario file (TOML, UTF-8).
+
+    Parameters
+    ----------
+    path : str or Path
+        The scenario file.
+    earth : Earth, optional
+        The Earth model of the manoeuvre.
+
+    Returns
+    -------
+    Scenario
+
+    Raises
+    ------
+    ScenarioError
+        If the file cannot be read, or with every problem found in it (see
+        :func:`parse_scenario`).
+    """
+    source = str(path)
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ScenarioError(
+            source, [f"{source}: cannot read the file ({exc}); allowed: a readable UTF-8 file"]
+        ) from None
+    return parse_scenario(text, source, earth=earth)
