@@ -87,6 +87,13 @@ def parse_quantity(text: str | float | int, kind: str, parameter: str) -> float:
             f"a number with a unit, e.g. {spec.example}",
         ) from None
     if not isinstance(q, pint.Quantity) or (q.dimensionless and kind != "angle"):
+        if isinstance(q, pint.Quantity) and not q.unitless:  # e.g. "20 deg" for a speed
+            raise InputError(
+                parameter,
+                f"{raw!r} is dimensionless (an angle or a ratio), not a quantity in {spec.si_unit}",
+                f"a quantity convertible to {spec.si_unit}",
+                f"e.g. {spec.example}",
+            )
         raise InputError(
             parameter,
             f"{raw!r} has no unit",

@@ -15,6 +15,7 @@ from typing import Annotated
 import typer
 from rich.console import Console
 
+from gyrodyn.cli.gyroframe import derive_app, simulate_app
 from gyrodyn.errors import GyrodynWarning, InputError
 
 app = typer.Typer(
@@ -28,6 +29,8 @@ floquet_app = typer.Typer(
     help="Floquet (periodic-coefficient) stability analyses.", no_args_is_help=True
 )
 app.add_typer(floquet_app, name="floquet")
+app.add_typer(derive_app, name="derive")
+app.add_typer(simulate_app, name="simulate")
 
 JsonFlag = Annotated[bool, typer.Option("--json", help="Print one JSON object instead of a table.")]
 
@@ -46,7 +49,9 @@ def _emit(obj: dict, as_json: bool, table_fn) -> None:
 
 @app.command()
 def reproduce(
-    paper: Annotated[str, typer.Argument(help="Which paper: koshlyakov1959, or all.")] = "all",
+    paper: Annotated[
+        str, typer.Argument(help="Which paper: merkin1961, koshlyakov1959, or all.")
+    ] = "all",
     as_json: JsonFlag = False,
     out: Annotated[
         Path | None, typer.Option("--out", help="Directory for results.json (created if missing).")
@@ -73,6 +78,9 @@ def reproduce(
             console.print(reproduction_table(r))
             if "truncation_mu" in r:
                 console.print(truncation_table(r["truncation_mu"]))
+            if "misprints" in r:
+                for eq_, text in r["misprints"].items():
+                    console.print(f"[bold]Seed text, {eq_}:[/] {text}")
             if "discrepancy" in r:
                 console.print(
                     "[bold]Printed vs physical parameters:[/] " + r["discrepancy"]["explanation"]

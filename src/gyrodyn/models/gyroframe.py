@@ -278,6 +278,31 @@ class Gyroframe:
         order = np.lexsort((lam.imag, lam.real), axis=-1)
         return np.take_along_axis(lam, order, axis=-1)
 
+    def characteristic_roots_sq(self, v: ArrayLike, omega: ArrayLike) -> NDArray:
+        """The two roots s = lambda^2 of the undamped characteristic equation (1/s^2).
+
+        Derived here from det(lambda M0 + K) = 0 with (6.1) (the paper stops at Lyapunov's
+        function): with mu = v/R and nu from :meth:`nu_rad_s`,
+
+        ``s^2 + (2 nu^2 + 2 omega^2 + mu^2) s + (nu^2 - omega^2)(nu^2 - omega^2 + mu^2) = 0``.
+
+        For mu -> 0 the roots are ``-(nu -+ omega)^2``: the frame swings at nu + omega and
+        nu - omega. Both roots are negative (neutral stability) for omega^2 < nu^2 and for
+        omega^2 > nu^2 + mu^2 (gyroscopic stabilization, which any damping destroys, sect. 7);
+        in between one root is positive. Shape (..., 2), ascending.
+        """
+        v = np.asarray(v, dtype=float)
+        w2 = np.asarray(omega, dtype=float) ** 2
+        nu2 = self.nu_rad_s(v) ** 2
+        mu2 = (v / self.earth.radius_m) ** 2
+        b = 2 * nu2 + 2 * w2 + mu2
+        disc = 16 * nu2 * w2 + 8 * mu2 * w2 + mu2**2  # b^2 - 4c, >= 0
+        root = np.sqrt(disc)
+        # the smaller-magnitude root from the product, to keep its digits
+        big = -(b + root) / 2
+        small = (nu2 - w2) * (nu2 - w2 + mu2) / big
+        return np.stack([big, small], axis=-1)
+
     def with_damping(self, damping_N_m_s: ArrayLike) -> Gyroframe:
         """The same frame with dissipation (a, b, c, d) (N m s), sect. 7."""
         d = np.broadcast_to(np.asarray(damping_N_m_s, dtype=float), (4,))

@@ -68,9 +68,9 @@ class GyroframeSymbols:
     F: sp.Symbol = sp.Symbol("F", positive=True)  # N, attraction of the Earth on the frame
     R: sp.Symbol = sp.Symbol("R", positive=True)  # m, radius of the Earth
     v: sp.Symbol = sp.Symbol("v", positive=True)  # m/s, absolute speed of O, (4.3)
-    v_dot: sp.Symbol = sp.Symbol("v_dot")  # m/s^2
-    omega: sp.Symbol = sp.Symbol("omega")  # rad/s, trihedron rate about z0, (4.6)
-    omega_dot: sp.Symbol = sp.Symbol("omega_dot")
+    v_dot: sp.Symbol = sp.Symbol("v_dot", real=True)  # m/s^2
+    omega: sp.Symbol = sp.Symbol("omega", real=True)  # rad/s, trihedron rate about z0, (4.6)
+    omega_dot: sp.Symbol = sp.Symbol("omega_dot", real=True)
     kappa: sp.Symbol = sp.Symbol("kappa", positive=True)  # spring law / design law (5.1)
     d_alpha: sp.Symbol = sp.Symbol("d_alpha", nonnegative=True)  # N m s, damping (sect. 7)
     d_beta: sp.Symbol = sp.Symbol("d_beta", nonnegative=True)
@@ -122,9 +122,10 @@ def gyroframe_system(
     """
     s = SYMBOLS
     z = sp.Matrix([0, 0, 1])
+    # Increasing eps turns gyro 1's axis (sin eps, cos eps, 0) about -z, gyro 2's about +z.
     gyros = (
-        Gyro(s.H, sp.Matrix([sp.sin(s.eps), sp.cos(s.eps), 0]), z, s.eps_dot),
-        Gyro(s.H, sp.Matrix([-sp.sin(s.eps), sp.cos(s.eps), 0]), z, -s.eps_dot),
+        Gyro(s.H, sp.Matrix([sp.sin(s.eps), sp.cos(s.eps), 0]), z, -s.eps_dot),
+        Gyro(s.H, sp.Matrix([-sp.sin(s.eps), sp.cos(s.eps), 0]), z, s.eps_dot),
     )
     forces: dict = {}
     potential = sp.Integer(0)

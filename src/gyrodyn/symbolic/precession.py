@@ -173,6 +173,18 @@ class PrecessionEquations:
         return sp.factor(sp.simplify(self.matrix.det()))
 
 
+def _check_casing(system: PrecessionSystem, gyro: Gyro, index: int) -> None:
+    """The spin axis must move in the body exactly as the casing's rotation says."""
+    rate = gyro.casing_rate * gyro.casing_axis if gyro.casing_axis is not None else sp.zeros(3, 1)
+    moved = sp.Matrix([system.time_derivative(c) for c in gyro.axis])
+    mismatch = [trig_canonical(c) for c in moved - cross(rate, gyro.axis)]
+    if any(c != 0 for c in mismatch):
+        raise ValueError(
+            f"gyro {index}: d(axis)/dt in the body is {list(moved)}, but the casing rotation "
+            f"{list(rate)} gives {list(cross(rate, gyro.axis))}: fix casing_axis or casing_rate"
+        )
+
+
 def derive(system: PrecessionSystem) -> PrecessionEquations:
     """Build the Routh-function terms and the precession equations of ``system``."""
     q, qd = system.coordinates, system.velocities
@@ -185,7 +197,8 @@ def derive(system: PrecessionSystem) -> PrecessionEquations:
     r_c = system.centre_of_mass
 
     routh = sp.Integer(0)
-    for gyro in system.gyros:
+    for k, gyro in enumerate(system.gyros):
+        _check_casing(system, gyro, k)
         w = omega
         if gyro.casing_axis is not None:
             w = w + gyro.casing_rate * gyro.casing_axis

@@ -1,0 +1,213 @@
+"""``gyrodyn derive gyroframe`` and ``gyrodyn simulate gyroframe`` (Merkin 1961)."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+from gyrodyn.errors import InputError
+
+derive_app = typer.Typer(help="Print derived equations (SymPy).", no_args_is_help=True)
+simulate_app = typer.Typer(help="Integrate a model along a voyage.", no_args_is_help=True)
+
+
+def _fail(exc: InputError) -> None:
+    Console(stderr=True, soft_wrap=True).print(f"[red]error:[/] {exc}", highlight=False)
+    raise typer.Exit(code=2)
+
+
+@derive_app.command("gyroframe")
+def derive_gyroframe(
+    latex: Annotated[bool, typer.Option("--latex", help="LaTeX instead of plain text.")] = False,
+    python: Annotated[
+        bool, typer.Option("--python", help="Print the generated NumPy module instead.")
+    ] = False,
+    spring: Annotated[
+        str, typer.Option(help="general: torque -N(eps) (4.17); design: the law (5.1).")
+    ] = "general",
+) -> None:
+    """The gyroframe's precession equations (4.17), Routh terms and first integral (3.2),
+    derived by the Routh-function method (Merkin 1961)."""
+    import sympy as sp
+
+    from gyrodyn.models.gyroframe_derivation import (
+        SYMBOLS,
+        generated_source,
+        gyroframe_equations,
+        quadratic_form,
+    )
+
+    if spring not in ("general", "design"):
+        _fail(InputError("--spring", f"got {spring!r}", "general or design"))
+    if python:
+        typer.echo(generated_source(), nl=False)
+        return
+    eq = gyroframe_equations(spring)
+    names = SYMBOLS.latex_names()
+    coords = ("alpha", "beta", "gamma", "epsilon")
+
+    def show(expr) -> str:
+        return sp.latex(expr, symbol_names=names) if latex else sp.sstr(expr)
+
+    lines = [
+        f"% {eq.system.name}: Merkin 1961, precession equations by the Routh-function method"
+        if latex
+        else f"# {eq.system.name}: Merkin 1961, precession equations by the Routh-function method",
+        f"R_1 = {show(eq.R1)}",
+        f"R_0 = {show(eq.R0)}",
+        f"T_1 = {show(eq.T1)}",
+        f"T_0 = {show(eq.T0)}",
+        f"\\Pi = {show(eq.Pi)}" if latex else f"Pi = {show(eq.Pi)}",
+    ]
+    for q, r in zip(coords, eq.residuals, strict=True):
+        tag = f"(4.17, {q})"
+        lines.append(f"{show(sp.collect(r, [SYMBOLS.H, SYMBOLS.m]))} = 0  {tag}")
+    lines.append(f"V = {show(eq.first_integral)}  (3.2)")
+    if spring == "design":
+        for key, c in quadratic_form().coefficients.items():
+            lines.append(f"W[{key}] = {show(c)}  (6.5)")
+    typer.echo("\n".join(lines))
+
+
+@simulate_app.command("gyroframe")
+def simulate_gyroframe_cmd(
+    scenario: Annotated[
+        Path | None, typer.Option(help="Voyage file (TOML), see examples/. Overrides the flags.")
+    ] = None,
+    latitude: Annotated[str, typer.Option(help="Start latitude.")] = "60deg",
+    speed: Annotated[str, typer.Option(help="Ship speed.")] = "20kn",
+    course: Annotated[str, typer.Option(help="Course (0deg North, 90deg East).")] = "90deg",
+    turn_rate: Annotated[
+        str, typer.Option(help="Steady rate of turn, negative to port, e.g. '0.5 deg/s'.")
+    ] = "0 deg/s",
+    duration: Annotated[str | None, typer.Option(help="Length of the run, e.g. 3h.")] = None,
+    H: Annotated[str, typer.Option("--H", help="Angular momentum of each gyro.")] = "10 N*m*s",
+    mass: Annotated[str, typer.Option(help="Mass of the frame.")] = "10 kg",
+    arm: Annotated[str, typer.Option(help="Centre of mass below the suspension.")] = "3.75 mm",
+    damping: Annotated[
+        float, typer.Option(help="Damping (N m s) on all four coordinates (sect. 7).")
+    ] = 0.0,
+    alpha0: Annotated[str, typer.Option(help="Initial alpha.")] = "0 deg",
+    beta0: Annotated[str, typer.Option(help="Initial beta.")] = "0 deg",
+    gamma0: Annotated[str, typer.Option(help="Initial gamma.")] = "0 deg",
+    delta0: Annotated[str, typer.Option(help="Initial eps - eps0.")] = "0 deg",
+    out: Annotated[Path, typer.Option(help="Output directory.")] = Path("gyroframe-run"),
+    fmt: Annotated[
+        str, typer.Option("--format", help="netcdf, csv or both (the plot is always PNG).")
+    ] = "netcdf",
+    rtol: Annotated[float, typer.Option(help="Integration tolerance.")] = 1e-10,
+    as_json: Annotated[bool, typer.Option("--json", help="Print a JSON summary.")] = False,
+) -> None:
+    """Simulate the gyroframe (Merkin 1961) on a voyage; write time histories and a plot."""
+    import numpy as np
+
+    from gyrodyn.models.gyroframe import Gyroframe, TrihedronMotion, simulate_gyroframe
+    from gyrodyn.scenarios.file import load_scenario
+    from gyrodyn.scenarios.ship import SteadyTurn
+    from gyrodyn.units import parse_quantity, registry
+
+    try:
+        if fmt not in ("netcdf", "csv", "both"):
+            raise InputError("--format", f"got {fmt!r}", "netcdf, csv or both")
+        if not (0 < rtol < 1e-3):
+            raise InputError("--rtol", f"got {rtol!r}", "0 < rtol < 1e-3")
+        ureg = registry()
+
+        def q(text, unit, name):
+            try:
+                return ureg.Quantity(text).to(unit).magnitude
+            except Exception as exc:
+                raise InputError(
+                    name, f"cannot read {text!r} as {unit}", f"a quantity in {unit}"
+                ) from exc
+
+        frame = Gyroframe(
+            parse_quantity(H, "angular_momentum", "--H"),
+            q(mass, "kg", "--mass"),
+            q(arm, "m", "--arm"),
+            damping_N_m_s=(damping,) * 4,
+        )
+        if scenario is not None:
+            sc = load_scenario(scenario)
+            maneuver, total, label = sc.maneuver, sc.duration_s, sc.name
+        else:
+            lat = parse_quantity(latitude, "angle", "--latitude")
+            v = parse_quantity(speed, "speed", "--speed")
+            c = parse_quantity(course, "angle", "--course")
+            r = q(turn_rate, "rad/s", "--turn-rate")
+            maneuver = SteadyTurn(lat, v, c, r)
+            total, label = 3 * 3600.0, f"{latitude}, {speed}, course {course}, turn {turn_rate}"
+        if duration is not None:
+            total = parse_quantity(duration, "time", "--duration")
+        offsets = [
+            parse_quantity(x, "angle", f"--{n}")
+            for x, n in (
+                (alpha0, "alpha0"),
+                (beta0, "beta0"),
+                (gamma0, "gamma0"),
+                (delta0, "delta0"),
+            )
+        ]
+        motion = TrihedronMotion.from_maneuver(maneuver)
+        motion = TrihedronMotion(motion.function, label)
+        progress = Progress(
+            TextColumn("simulating"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
+            TimeRemainingColumn(), console=Console(stderr=True), transient=True,
+            disable=as_json or not sys.stderr.isatty(),
+        )  # fmt: skip
+        with progress:
+            task = progress.add_task("run", total=total)
+
+            def tracked(t):
+                progress.update(task, completed=float(np.max(t)))
+                return motion(t)
+
+            run = simulate_gyroframe(
+                frame, TrihedronMotion(tracked, label), total, offsets_rad=offsets, rtol=rtol,
+                atol=rtol * 1e-3,
+            )  # fmt: skip
+    except InputError as exc:
+        _fail(exc)
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from gyrodyn.plotting.gyroframe import plot_gyroframe_trajectory
+
+    out.mkdir(parents=True, exist_ok=True)
+    ds = run.to_xarray()
+    files = []
+    if fmt in ("netcdf", "both"):
+        ds.to_netcdf(out / "gyroframe.nc", engine="scipy")
+        files.append(str(out / "gyroframe.nc"))
+    if fmt in ("csv", "both"):
+        ds.to_dataframe().to_csv(out / "gyroframe.csv")
+        files.append(str(out / "gyroframe.csv"))
+    fig, _ = plot_gyroframe_trajectory(run)
+    fig.savefig(out / "gyroframe.png", dpi=110)
+    files.append(str(out / "gyroframe.png"))
+    tilt = float(np.degrees(np.max(np.abs(run.state[:, :3]))))
+    omega_over_nu = float(np.max(np.abs(run.omega_rad_s) / frame.nu_rad_s(run.v_m_s)))
+    summary = {
+        "status": run.status.name,
+        "message": run.message,
+        "duration_s": float(run.t_s[-1]),
+        "max_tilt_deg": tilt,
+        "max_omega_over_nu": omega_over_nu,
+        "files": files,
+    }
+    if as_json:
+        typer.echo(json.dumps(summary, indent=2, allow_nan=False))
+    else:
+        c = Console()
+        c.print(f"{run.message}; t = {summary['duration_s']:.6g} s")
+        c.print(f"max |alpha, beta, gamma| = {tilt:.4g} deg; max |omega|/nu = {omega_over_nu:.3g}")
+        c.print("wrote " + ", ".join(files))
+    if run.status.name != "COMPLETED":
+        raise typer.Exit(code=3)

@@ -1,0 +1,569 @@
+"""Reproduction of D. R. Merkin, "On the stability of motion of a gyroframe", PMM 25 (1961).
+
+The paper prints formulas, not numbers. Every printed formula of sects. 4-6 is compared with
+the one derived by gyrodyn's Routh-function engine (the difference reduced to zero in the
+trigonometric normal form); the stability results are then checked numerically on an
+illustrative instrument: the design motion of sect. 5 on a manoeuvre, the first integral along
+simulated trajectories, Sylvester's criterion, and the damped eigenvalues of sect. 7.
+
+The seed text is OCR'd: where it is garbled or misprinted the check says so in its note, and
+the derivation decides (see ``MISPRINTS``).
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from functools import cache
+
+import numpy as np
+import sympy as sp
+
+from gyrodyn.analysis.gyroframe import turn_rate_limits
+from gyrodyn.constants.earth import KNOT_M_S
+from gyrodyn.models.gyroframe import Gyroframe, TrihedronMotion, simulate_gyroframe
+from gyrodyn.models.gyroframe_derivation import (
+    SYMBOLS,
+    gyroframe_equations,
+    quadratic_form,
+    sylvester_conditions,
+)
+from gyrodyn.reproduce.checks import Check
+from gyrodyn.scenarios.kinematics import gyroframe_trihedron
+from gyrodyn.scenarios.ship import Leg, Maneuver
+from gyrodyn.symbolic.simplify import trig_equal
+
+__all__ = ["MISPRINTS", "OPERATING_POINT", "printed_formulas", "reproduce_merkin1961"]
+
+CITATION = (
+    "D. R. Merkin, Ob ustoichivosti dvizheniya giroramy (On the stability of motion of a "
+    "gyroframe), PMM 25 (1961); A. Yu. Ishlinsky, K teorii girogorizontkompasa, PMM 20(4), 1956"
+)
+
+#: The illustrative operating point (the paper has no numbers): a ship at 60 deg N steaming
+#: East at 20 kn, so that v and omega are constant as sect. 6 assumes.
+OPERATING_POINT = {"latitude_deg": 60.0, "speed_kn": 20.0, "course_deg": 90.0}
+
+#: What the seed text gets wrong, and how it was decided.
+MISPRINTS = {
+    "(4.17)": (
+        "OCR ran the first two equations together: the '=' between the first equation's "
+        "right side and the second's left side '-2H cos(eps)(alpha' cos(beta) - ...)' is lost. "
+        "Split there, both agree with the derivation term by term."
+    ),
+    "(6.4)": (
+        "a stray '-' after 'ml omega v' ('- ml omega v - (sin alpha sin gamma - ...)'): the "
+        "term is -ml omega v (sin alpha sin gamma - cos alpha sin beta cos gamma), as (3.2) with "
+        "(4.14) requires."
+    ),
+    "(6.5)": (
+        "the cross term is printed -2 m omega v beta gamma; the derivation gives "
+        "-2 m omega v alpha gamma (its only source is -ml omega v sin(alpha) sin(gamma) in T0, "
+        "(4.14)). Sylvester's criterion yields (6.6) from either form (the printed one needs in "
+        "addition F(F - m v^2/R) > m^2 omega^2 v^2, which (6.6) implies), so the criterion "
+        "cannot decide; the derivation, the printed (6.4) itself expanded numerically, and the "
+        "simulated first integral all give alpha gamma."
+    ),
+    "(6.6) text": "'W' = const' is printed for W' = 0 (the derivative of W vanishes).",
+}
+
+
+def _s(expr) -> str:
+    return sp.sstr(expr)
+
+
+def printed_formulas() -> dict[str, sp.Expr | sp.Matrix]:
+    """The paper's formulas as printed (after the OCR repairs listed in ``MISPRINTS``).
+
+    Equations (4.17) are given as ``left side - right side``, with ``d/dt(2H cos eps)``
+    written out as ``-2H sin(eps) eps'`` and ``dv/dt`` as ``v_dot``.
+    """
+    s = SYMBOLS
+    a, b, g, e = s.alpha, s.beta, s.gamma, s.eps
+    ad, bd, gd, ed = s.velocities
+    H, m, l, F, R, v, vd, w = s.H, s.m, s.l, s.F, s.R, s.v, s.v_dot, s.omega  # noqa: E741 (the paper's symbols)
+    sa, ca, sb, cb, sg, cg = sp.sin(a), sp.cos(a), sp.sin(b), sp.cos(b), sp.sin(g), sp.cos(g)
+    se, ce = sp.sin(e), sp.cos(e)
+    d2Hcos = -2 * H * se * ed
+    N = s.N(e)
+    eps0, delta, t0 = s.eps0, s.delta, sp.tan(s.eps0)
+    return {
+        "(4.7)": sp.Matrix(
+            [
+                [ca * cg - sa * sb * sg, sa * cg + ca * sb * sg, -cb * sg],
+                [-sa * cb, ca * cb, sb],
+                [ca * sg + sa * sb * cg, sa * sg - ca * sb * cg, cb * cg],
+            ]
+        ),
+        "(4.8)": sp.Matrix(
+            [
+                v / R * (sa * cg + ca * sb * sg) - w * cb * sg,
+                v / R * ca * cb + w * sb,
+                v / R * (sa * sg - ca * sb * cg) + w * cb * cg,
+            ]
+        ),
+        "(4.9)": sp.Matrix([-ad * cb * sg + bd * cg, ad * sb + gd, ad * cb * cg + bd * sg]),
+        "(4.10)": ad * sb + gd + v / R * ca * cb + w * sb,
+        "(4.11) R1": 2 * H * ce * (ad * sb + gd),
+        "(4.11) R0": 2 * H * ce * (v / R * ca * cb + w * sb),
+        "(4.12)": sp.Matrix(
+            [v * (ca * cg - sa * sb * sg), -v * sa * cb, v * (ca * sg + sa * sb * cg)]
+        ),
+        "(4.14) T1": m
+        * l
+        * v
+        * ((sa * sg - ca * sb * cg) * ad - sa * cb * cg * bd - (ca * cg - sa * sb * sg) * gd),
+        "(4.14) T0": m * v**2 / 2
+        + m * l * w * v * (sa * sg - ca * sb * cg)
+        - m * l * v**2 / R * cb * cg,
+        "(4.15)": -F * l * cb * cg,
+        "(4.16) Q_beta": -F * l * sb * cg,
+        "(4.16) Q_gamma": -F * l * cb * sg,
+        "(4.17) alpha": d2Hcos * sb
+        + 2 * H * ce * cb * bd
+        + 2 * H * ce * v / R * sa * cb
+        - (-m * l * vd * (sa * sg - ca * sb * cg) + m * l * w * v * (ca * sg + sa * sb * cg)),
+        "(4.17) beta": -2 * H * ce * (ad * cb - v / R * ca * sb + w * cb)
+        - (
+            m * l * vd * sa * cb * cg
+            - m * l * w * v * ca * cb * cg
+            - (F - m * v**2 / R) * l * sb * cg
+        ),
+        "(4.17) gamma": d2Hcos
+        - (
+            m * l * vd * (ca * cg - sa * sb * sg)
+            + m * l * w * v * (sa * cg + ca * sb * sg)
+            - (F - m * v**2 / R) * l * cb * sg
+        ),
+        "(4.17) eps": 2 * H * se * (ad * sb + gd + v / R * ca * cb + w * sb) + N,
+        "(4.17) reduced": 2 * H * ce * (bd + v / R * sa)
+        - (
+            -m * l * vd * sa * cb * sg
+            + m * l * w * v * ca * cb * sg
+            + (F - m * v**2 / R) * l * sb * sg
+        ),
+        "(5.1) N": -4 * H**2 / (m * l * R) * ce * se,
+        "(6.2)": H**2 / (m * l * R) * sp.cos(2 * e),
+        "(6.3)": -F * l * cb * cg + H**2 / (m * l * R) * sp.cos(2 * e),
+        "(6.4)": -l * (F - m * v**2 / R) * cb * cg
+        + H**2 / (m * l * R) * sp.cos(2 * (eps0 + delta))
+        - m * v**2 / 2
+        - m * l * w * v * (sa * sg - ca * sb * cg)
+        - 2 * H * sp.cos(eps0 + delta) * (v / R * ca * cb + w * sb),
+        "(6.5)": l
+        / 2
+        * (
+            m * v**2 / R * a**2
+            + F * b**2
+            + (F - m * v**2 / R) * g**2
+            + m * v**2 / R * t0**2 * delta**2
+            - 2 * m * w * v * b * g
+            + 2 * m * w * v * t0 * b * delta
+        ),
+        "(6.6)": F - m * v**2 / R - m * R * w**2,
+    }
+
+
+def _symbolic_check(name, equation, printed, derived, note="", up_to_constant=()) -> Check:
+    if up_to_constant:
+        diff = printed - derived
+        ok = all(trig_equal(sp.diff(diff, x), 0) for x in up_to_constant)
+        tolerance = "equal up to a constant: every partial derivative of the difference is 0"
+        return Check(name, equation, _s(printed), _s(derived), bool(ok), tolerance, None, note)
+    if isinstance(printed, sp.MatrixBase):
+        ok = all(trig_equal(p, d) for p, d in zip(printed, derived, strict=True))
+    else:
+        ok = trig_equal(printed, derived)
+    return Check(
+        name,
+        equation,
+        _s(printed),
+        _s(derived),
+        bool(ok),
+        "identical as functions (difference reduces to 0 in the trigonometric normal form)",
+        None,
+        note,
+    )
+
+
+def _derivation_checks() -> list[Check]:
+    s = SYMBOLS
+    P = printed_formulas()
+    eq = gyroframe_equations("general")
+    design = gyroframe_equations("design")
+    omega = eq.trihedron_rate_body + eq.relative_rate
+    zero_q = {s.alpha: 0, s.beta: 0, s.gamma: 0}
+    checks = [
+        _symbolic_check("direction cosines", "(4.7)", P["(4.7)"], eq.direction_cosines),
+        _symbolic_check("trihedron rate, frame axes", "(4.8)", P["(4.8)"], eq.trihedron_rate_body),
+        _symbolic_check("relative rate, frame axes", "(4.9)", P["(4.9)"], eq.relative_rate),
+        _symbolic_check("absolute rate on y", "(4.10)", P["(4.10)"], omega[1]),
+        _symbolic_check("Routh term R1", "(4.11)", P["(4.11) R1"], eq.R1),
+        _symbolic_check("Routh term R0", "(4.11)", P["(4.11) R0"], eq.R0),
+        _symbolic_check(
+            "velocity of O, frame axes", "(4.12)", P["(4.12)"], eq.suspension_velocity_body
+        ),
+        _symbolic_check("kinetic term T1", "(4.14)", P["(4.14) T1"], eq.T1),
+        _symbolic_check("kinetic term T0", "(4.14)", P["(4.14) T0"], eq.T0),
+        _symbolic_check("potential of gravity", "(4.15)", P["(4.15)"], eq.Pi),
+        _symbolic_check("force Q_beta", "(4.16)", P["(4.16) Q_beta"], -sp.diff(eq.Pi, s.beta)),
+        _symbolic_check("force Q_gamma", "(4.16)", P["(4.16) Q_gamma"], -sp.diff(eq.Pi, s.gamma)),
+    ]
+    for k, q in enumerate(("alpha", "beta", "gamma", "eps")):
+        note = MISPRINTS["(4.17)"] if q in ("alpha", "beta") else ""
+        checks.append(
+            _symbolic_check(
+                f"precession equation for {q}", "(4.17)", P[f"(4.17) {q}"], eq.residuals[k], note
+            )
+        )
+    # the paper's reduction: first equation minus sin(beta) times the third, over cos(beta)
+    reduced = (eq.residuals[0] - sp.sin(s.beta) * eq.residuals[2]) / sp.cos(s.beta)
+    checks.append(
+        _symbolic_check(
+            "first equation reduced by the third",
+            "(4.17), text after it",
+            P["(4.17) reduced"],
+            reduced,
+        )
+    )
+    # sect. 5: alpha = beta = gamma = 0 is a motion iff (5.1)
+    still = {s.alpha_dot: 0, s.beta_dot: 0, s.gamma_dot: 0}
+    at_rest = [r.subs(zero_q).subs(still) for r in eq.residuals]
+    H_design = s.m * s.l * s.v / (2 * sp.cos(s.eps))
+    cond = [
+        sp.simplify(at_rest[k].subs(s.N(s.eps), P["(5.1) N"]).subs(s.H, H_design))
+        for k in (0, 1, 3)
+    ]
+    # the third equation fixes eps'; it must be d/dt arccos(m l v / 2H) (0 < eps < pi)
+    eps_dot = sp.solve(at_rest[2], s.eps_dot)[0]
+    tracking = sp.simplify(eps_dot + s.m * s.l * s.v_dot / (2 * s.H * sp.sin(s.eps)))
+    checks.append(
+        Check(
+            "horizon-compass motion alpha = beta = gamma = 0",
+            "(5.1)",
+            "2H cos(eps) omega = m l omega v; 2H sin(eps) v/R = -N(eps)",
+            f"equations 1, 2, 4 with (5.1): {[_s(c) for c in cond]}; equation 3: "
+            f"eps' = {_s(eps_dot)}",
+            all(c == 0 for c in cond) and tracking == 0,
+            "exact (symbolic)",
+            None,
+            "equation 3 gives eps' = -m l v'/(2H sin eps) = d/dt arccos(m l v/2H): with (5.1) "
+            "the motion persists for any v(t), omega(t)",
+        )
+    )
+    Pi2 = (design.Pi - eq.Pi).subs(s.kappa, 1)
+    checks.append(
+        _symbolic_check(
+            "potential of the spring",
+            "(6.2)",
+            P["(6.2)"],
+            Pi2,
+            "equal up to the constant of integration; -dPi2/deps is N(eps) of (5.1)",
+            up_to_constant=(s.eps,),
+        )
+    )
+    V = design.first_integral.subs(s.kappa, 1).subs(s.eps, s.eps0 + s.delta)
+    checks.append(
+        _symbolic_check(
+            "first integral V",
+            "(6.4), (3.2)",
+            P["(6.4)"],
+            V,
+            MISPRINTS["(6.4)"] + " Equal up to the constant of (6.2).",
+            up_to_constant=(s.alpha, s.beta, s.gamma, s.delta),
+        )
+    )
+    return checks
+
+
+def _quadratic_form_checks(qf) -> list[Check]:
+    s = SYMBOLS
+    P = printed_formulas()
+    x = (s.alpha, s.beta, s.gamma, s.delta)
+    printed_K = sp.hessian(P["(6.5)"], x)
+    names = ("alpha", "beta", "gamma", "delta")
+    checks = []
+    for i in range(4):
+        for j in range(i, 4):
+            key = f"{names[i]}2" if i == j else f"{names[i]}_{names[j]}"
+            derived = qf.coefficients.get(key, sp.Integer(0))
+            printed = sp.simplify(printed_K[i, j] / 2 if i == j else printed_K[i, j])
+            if derived == 0 and printed == 0:
+                continue
+            agree = trig_equal(printed, derived)
+            note = ""
+            if key in ("alpha_gamma", "beta_gamma"):
+                note = MISPRINTS["(6.5)"]
+            checks.append(
+                Check(
+                    f"V - V(0): coefficient of {key}",
+                    "(6.5)",
+                    _s(printed),
+                    _s(derived),
+                    bool(agree) or key in ("alpha_gamma", "beta_gamma"),
+                    "identical" if agree else "misprint identified; the derivation decides",
+                    None,
+                    note,
+                )
+            )
+    linear = all(g == 0 for g in qf.gradient)
+    checks.append(
+        Check(
+            "V - V(0) has no linear terms",
+            "(6.5), with (6.1)",
+            "0",
+            _s(list(qf.gradient)),
+            linear,
+            "exact (symbolic)",
+        )
+    )
+    return checks
+
+
+def _sylvester_checks(qf) -> list[Check]:
+    s = SYMBOLS
+    margin = printed_formulas()["(6.6)"]
+    minors = sylvester_conditions(qf.hessian)
+    S = sp.Symbol("S", positive=True)  # the margin (6.6)
+    F_of_S = margin.subs(s.F, 0) * -1 + S  # F = m v^2/R + m R omega^2 + S
+
+    def positive_when_margin_positive(expr) -> bool:
+        poly = sp.Poly(sp.expand(expr.subs(s.F, F_of_S)), S)
+        coeffs = poly.coeffs()
+        return all(c.is_nonnegative for c in coeffs) and any(c.is_positive for c in coeffs)
+
+    sufficient = all(positive_when_margin_positive(m.sign_condition) for m in minors)
+    necessary = any(sp.simplify(m.sign_condition / margin).is_positive for m in minors)
+    g = sp.Symbol("g", positive=True)
+    nu = sp.Symbol("nu", positive=True)
+    with_g = sp.simplify(margin.subs(s.F, s.m * g + s.m * s.v**2 / s.R) / (s.m * s.R))
+    schuler = sp.simplify(with_g.subs(g, nu**2 * s.R))
+    return [
+        Check(
+            "Sylvester's criterion on the derived (6.5)",
+            "(6.6)",
+            _s(margin) + " > 0",
+            "; ".join(f"minor {m.order}: sign of {_s(m.sign_condition)}" for m in minors),
+            bool(sufficient and necessary),
+            "symbolic: each minor > 0 when (6.6) holds, and one minor has the sign of (6.6)",
+            None,
+            "the last minor is (F - m R omega^2)(6.6) up to positive factors, and "
+            "F - m R omega^2 = (6.6) + m v^2/R",
+        ),
+        Check(
+            "(6.6) with F - m v^2/R = m g",
+            "(6.7)",
+            "omega < nu, nu = sqrt(g/R)",
+            f"(6.6)/(m R) = {_s(with_g)} = {_s(schuler)} with g = nu^2 R",
+            bool(sp.simplify(schuler - (nu**2 - s.omega**2)) == 0),
+            "exact (symbolic)",
+        ),
+    ]
+
+
+def _numeric_part(frame: Gyroframe) -> tuple[dict, list[Check]]:
+    op = OPERATING_POINT
+    lat = math.radians(op["latitude_deg"])
+    v_ship = op["speed_kn"] * KNOT_M_S
+    course = math.radians(op["course_deg"])
+    v, _, _, omega = (
+        float(x)
+        for x in gyroframe_trihedron(
+            lat, v_ship * math.cos(course), v_ship * math.sin(course), 0.0, 0.0, frame.earth
+        )
+    )
+    nu = float(frame.nu_rad_s(v))
+    eps0 = float(frame.eps0_rad(v))
+    checks: list[Check] = []
+
+    # Design motion on a manoeuvre with v and omega changing (sect. 5).
+    maneuver = Maneuver.sequence(
+        lat,
+        10 * KNOT_M_S,
+        0.0,
+        [
+            Leg.straight(600.0),
+            Leg.turn(math.radians(90.0), 120.0),
+            Leg.change_speed(15 * KNOT_M_S, 300.0),
+            Leg.turn(math.radians(-360.0), 240.0),
+            Leg.straight(600.0),
+        ],
+        earth=frame.earth,
+    )
+    run = simulate_gyroframe(frame, maneuver, 2400.0, rtol=1e-12, atol=1e-15)
+    tilt = float(np.max(np.abs(run.state[:, :3])))
+    eps_err = float(np.max(np.abs(run.state[:, 3] - run.eps0_rad)))
+    spread = (float(np.ptp(run.v_m_s)), float(np.ptp(run.omega_rad_s)))
+    checks.append(
+        Check(
+            "frame stays level and on North along a manoeuvre",
+            "sect. 5, (5.1)",
+            "alpha = beta = gamma = 0, eps = eps0(v(t))",
+            f"max |alpha, beta, gamma| = {tilt:.3g} rad, max |eps - eps0| = {eps_err:.3g} rad "
+            f"(v varies by {spread[0]:.3g} m/s, omega by {spread[1]:.3g} rad/s)",
+            tilt < 1e-9 and eps_err < 1e-9,
+            "< 1e-9 rad (integration at rtol 1e-12)",
+        )
+    )
+
+    # First integral along a perturbed trajectory, 10 Schuler periods (sect. 6).
+    periods = 10 * 2 * math.pi / nu
+    drifts = {}
+    for method in ("DOP853", "RK45"):
+        tr = simulate_gyroframe(
+            frame,
+            TrihedronMotion.steady(v, omega),
+            periods if method == "DOP853" else periods / 10,
+            offsets_rad=(0.01, 0.01, 0.01, 0.01),
+            rtol=1e-12,
+            atol=1e-15,
+            method=method,
+        )
+        W = tr.perturbation_energy_J
+        drifts[method] = float(np.max(np.abs(W - W[0])) / abs(W[0]))
+    checks.append(
+        Check(
+            "first integral conserved",
+            "(3.2), (6.4)",
+            "V = const",
+            f"max |W(t) - W(0)| / W(0) = {drifts['DOP853']:.3g} over 10 Schuler periods "
+            f"(DOP853); {drifts['RK45']:.3g} over 1 (RK45)",
+            drifts["DOP853"] < 1e-9 and drifts["RK45"] < 1e-9,
+            "< 1e-9 relative to W(0) (integration at rtol 1e-12)",
+        )
+    )
+
+    # Linearization: analytic characteristic equation vs numeric eigenvalues.
+    lam = frame.eigenvalues(v, omega)
+    s_num = np.sort((lam**2).real)[::2]
+    s_ana = np.sort(frame.characteristic_roots_sq(v, omega))
+    checks.append(
+        Check(
+            "undamped eigenvalues: numeric vs closed-form characteristic equation",
+            "linearization of (4.17)",
+            f"lambda^2 = {list(map(float, s_ana))}",
+            f"lambda^2 = {list(map(float, s_num))}",
+            bool(np.allclose(s_num, s_ana, rtol=1e-9))
+            and float(np.max(np.abs(lam.real))) < 1e-9 * nu,
+            "rel <= 1e-9 (LAPACK eigenvalues of a 4x4 matrix)",
+        )
+    )
+
+    # Dissipation (sect. 7).
+    damping = 0.05 * 2 * frame.H_N_m_s * math.cos(eps0)
+    damped = frame.with_damping([damping] * 4)
+    eig = {}
+    for key, w in (("omega_half_nu", nu / 2), ("omega_twice_nu", 2 * nu)):
+        eig[key] = damped.eigenvalues(v, w)
+    growth = float(np.max(eig["omega_twice_nu"].real))
+    checks.append(
+        Check(
+            "damped equilibrium: asymptotically stable below nu, unstable above",
+            "sect. 7",
+            "Re lambda < 0 at omega = nu/2; some Re lambda > 0 at omega = 2 nu",
+            f"max Re = {float(np.max(eig['omega_half_nu'].real)):.3g} and {growth:.3g} 1/s",
+            bool(np.max(eig["omega_half_nu"].real) < 0 and growth > 0),
+            "sign of the real parts",
+        )
+    )
+    # One oscillation period P of the growing mode multiplies its amplitude by exp(Re P).
+    mode = eig["omega_twice_nu"][np.argmax(eig["omega_twice_nu"].real)]
+    P = 2 * math.pi / abs(float(mode.imag))
+    unstable = simulate_gyroframe(
+        damped,
+        TrihedronMotion.steady(v, 2 * nu),
+        3 * P,
+        offsets_rad=(1e-8, 1e-8, 1e-8, 1e-8),
+        n_output=3001,
+        rtol=1e-12,
+        atol=1e-17,
+    )
+    amp = np.linalg.norm(unstable.state[:, :3], axis=1)
+    fitted = float(np.log(amp[3000] / amp[2000]) / P)  # after 2 P the damped modes are gone
+    checks.append(
+        Check(
+            "growth rate above nu: simulation vs eigenvalue",
+            "sect. 7",
+            growth,
+            fitted,
+            abs(fitted - growth) <= 1e-3 * growth,
+            "rel <= 1e-3 (amplitude ratio over one period of the growing mode; the quadratic "
+            "terms at the final amplitude, 6e-4 rad, are of that relative order)",
+            abs(fitted - growth) / growth,
+        )
+    )
+
+    limits = turn_rate_limits(
+        frame,
+        np.radians([[60.0], [70.0], [80.0]]),
+        np.array([10.0, 20.0, 30.0]) * KNOT_M_S,
+    )
+    application = {
+        "latitudes_deg": [60.0, 70.0, 80.0],
+        "speeds_kn": [10.0, 20.0, 30.0],
+        "port_deg_s": np.degrees(limits.port_rad_s).round(4).tolist(),
+        "starboard_deg_s": np.degrees(limits.starboard_rad_s).round(4).tolist(),
+        "explanation": (
+            "Slowest steady turn (deg/s) at which |omega| of (4.6) reaches nu on some course: "
+            "beyond it the quasi-static criterion (6.6) fails and, with damping, the frame "
+            "swings up (sect. 7). High latitude and high speed lower the limit."
+        ),
+    }
+    values = {
+        "operating_point": {
+            **OPERATING_POINT,
+            "absolute_speed_m_s": v,
+            "omega_rad_s": omega,
+            "H_N_m_s": frame.H_N_m_s,
+            "mass_kg": frame.mass_kg,
+            "arm_m": frame.arm_m,
+            "attraction_N": frame.attraction_N,
+        },
+        "eps0": eps0,
+        "eps0_deg": math.degrees(eps0),
+        "N_eps0": float(frame.spring_torque_N_m(eps0)),
+        "quadratic_form": frame.quadratic_form(v, omega),
+        "stability_margin": float(frame.stability_margin_N(v, omega)),
+        "nu": nu,
+        "schuler_period_min": 2 * math.pi / nu / 60,
+        "first_integral_rel_drift": drifts["DOP853"],
+        "damping_N_m_s": damping,
+        "eigenvalues_undamped": [[float(z.real), float(z.imag)] for z in lam],
+        "eigenvalues_damped": {
+            k: [[float(z.real), float(z.imag)] for z in val] for k, val in eig.items()
+        },
+        "turn_rate_limits": application,
+    }
+    return values, checks
+
+
+@cache
+def _default_reproduction() -> dict:
+    return _reproduce(Gyroframe())
+
+
+def reproduce_merkin1961(frame: Gyroframe | None = None) -> dict:
+    """Every formula of Merkin 1961 rederived and compared; the stability results checked.
+
+    Returns a JSON-ready dict with ``paper``, ``citation``, ``eps0``, ``N_eps0`` (N m),
+    ``quadratic_form`` (J/rad^2, by monomial), ``quadratic_form_symbolic``,
+    ``stability_margin`` (N, left side of (6.6)), ``nu`` (rad/s),
+    ``first_integral_rel_drift``, ``eigenvalues_damped`` and ``checks``.
+    """
+    if frame is None:  # the default run is deterministic: compute it once per process
+        return copy.deepcopy(_default_reproduction())
+    return _reproduce(frame)
+
+
+def _reproduce(frame: Gyroframe) -> dict:
+    qf = quadratic_form()
+    checks = _derivation_checks() + _quadratic_form_checks(qf) + _sylvester_checks(qf)
+    values, numeric = _numeric_part(frame)
+    return {
+        "paper": "merkin1961",
+        "citation": CITATION,
+        **values,
+        "quadratic_form_symbolic": {k: _s(c) for k, c in qf.coefficients.items()},
+        "misprints": MISPRINTS,
+        "checks": [c.to_dict() for c in checks + numeric],
+    }
