@@ -35,7 +35,7 @@ def plot_gyroframe_trajectory(trajectory: GyroframeTrajectory, *, title: str | N
     axes[2].plot(t_min, nu, "k--", lw=0.8, label=r"$\pm\nu$ (6.7)")
     axes[2].plot(t_min, -nu, "k--", lw=0.8)
     axes[2].set_ylabel("rate (rad/s)")
-    axes[2].legend(loc="upper right", ncols=2)
+    axes[2].legend(loc="best", ncols=2)
     steady = np.ptp(tr.v_m_s) == 0 and np.ptp(tr.omega_rad_s) == 0
     if tr.frame.spring_scale == 1.0:
         axes[3].plot(t_min, tr.perturbation_energy_J, color="C4")
