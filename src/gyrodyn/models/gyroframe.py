@@ -39,6 +39,8 @@ __all__ = [
 STATE_NAMES = ("alpha", "beta", "gamma", "epsilon")
 #: Distance from a singular configuration below which the equations are refused (rad).
 SINGULAR_TOLERANCE = 1e-6
+#: A simulation stops when |cos(beta)|, |sin(eps)| or |cos(eps)| falls below this.
+EVENT_DISTANCE = 1e-3
 
 
 @dataclass(frozen=True)
@@ -125,7 +127,14 @@ class Gyroframe:
             If ``m l v >= 2H``: the ship is too fast for the frame to settle.
         """
         c = self.cos_eps0(v_m_s)
-        if np.any(~np.isfinite(c)) or np.any(c >= 1.0) or np.any(c <= 0.0):
+        if np.any(~np.isfinite(c)) or np.any(c <= 0.0):
+            raise InputError(
+                "speed",
+                f"absolute speed {float(np.min(np.asarray(v_m_s, dtype=float))):.6g} m/s",
+                "an absolute speed > 0 m/s",
+                "At v = 0, eps0 = 90 deg: the gyro axes are opposed and (4.17) is singular",
+            )
+        if np.any(c >= 1.0):
             worst = float(np.max(np.asarray(v_m_s, dtype=float)))
             raise InputError(
                 "speed",
@@ -356,9 +365,9 @@ class SimulationStatus(enum.Enum):
     """How a simulation ended; each member's value is its message."""
 
     COMPLETED = "integrated to the end"
-    GIMBAL_LOCK = "stopped: cos(beta) reached 0 (gimbal lock of the frame)"
-    GYROS_ALIGNED = "stopped: sin(eps) reached 0 (the two gyro axes coincide)"
-    GYROS_OPPOSED = "stopped: cos(eps) reached 0 (no angular momentum along y)"
+    GIMBAL_LOCK = "stopped: |cos(beta)| fell to 1e-3 (gimbal lock of the frame)"
+    GYROS_ALIGNED = "stopped: |sin(eps)| fell to 1e-3 (the two gyro axes coincide)"
+    GYROS_OPPOSED = "stopped: |cos(eps)| fell to 1e-3 (no angular momentum along y)"
     FAILED = "stopped: the integrator failed"
 
 
@@ -482,7 +491,17 @@ def simulate_gyroframe(
         raise InputError("duration", f"got {duration_s!r} s", "a finite time > 0 s")
     t_out = np.linspace(0.0, duration_s, int(n_output))
     v_out, vd_out, w_out = motion(t_out)
-    eps0_out = frame.eps0_rad(v_out)  # refuses a voyage too fast for the frame, with the time
+    too_fast = np.nonzero(frame.cos_eps0(v_out) >= 1.0)[0]
+    if too_fast.size:
+        k = int(too_fast[0])
+        raise InputError(
+            "voyage",
+            f"at t = {t_out[k]:.6g} s the absolute speed {v_out[k]:.6g} m/s makes cos(eps0) = "
+            f"m l v / (2H) >= 1: the ship is too fast for the frame (eq. (6.1))",
+            f"absolute speed < 2H/(m l) = {frame.max_speed_m_s:.6g} m/s throughout",
+            "Use gyros with a larger H, or a smaller m l",
+        )
+    eps0_out = frame.eps0_rad(v_out)
     offsets = np.asarray(offsets_rad, dtype=float)
     if offsets.shape != (4,) or not np.all(np.isfinite(offsets)):
         raise InputError("initial offsets", f"got {offsets_rad!r}", "four finite angles (rad)")
@@ -493,27 +512,34 @@ def simulate_gyroframe(
         v, vd, w = motion(t)
         return frame.velocities(y, v, vd, w)
 
-    def event(index, kind):
+    # Undamped, M is singular on these sets and the rates blow up approaching them, so no
+    # step crosses them: stop at a small distance. Damped, M stays regular and a step may
+    # cross: catch the sign change too.
+    def event(index, kind, crossing):
         def ev(t, y):
-            return (np.cos if kind == "cos" else np.sin)(y[index])
+            value = (np.cos if kind == "cos" else np.sin)(y[index])
+            return value if crossing else abs(value) - EVENT_DISTANCE
 
         ev.terminal = True
+        ev.direction = 0 if crossing else -1
         return ev
 
-    events = [event(1, "cos"), event(3, "sin"), event(3, "cos")]
+    sets = [(1, "cos"), (3, "sin"), (3, "cos")]
+    events = [event(i, k, False) for i, k in sets] + [event(i, k, True) for i, k in sets]
     sol = solve_ivp(
         rhs, (0.0, duration_s), y0, method=method, t_eval=t_out, rtol=rtol, atol=atol,
         events=events,
     )  # fmt: skip
     status = SimulationStatus.COMPLETED
     if sol.status == 1:
-        hit = next(k for k, te in enumerate(sol.t_events) if len(te))
+        hit = min((te[0], k % 3) for k, te in enumerate(sol.t_events) if len(te))[1]
         status = (
             SimulationStatus.GIMBAL_LOCK,
             SimulationStatus.GYROS_ALIGNED,
             SimulationStatus.GYROS_OPPOSED,
         )[hit]
-        message = f"{status.value} at t = {sol.t_events[hit][0]:.6g} s"
+        t_hit = min(te[0] for te in sol.t_events if len(te))
+        message = f"{status.value} at t = {t_hit:.6g} s"
     elif sol.status < 0:
         status = SimulationStatus.FAILED
         message = f"{status.value}: {sol.message}"
