@@ -14,7 +14,9 @@ from typing import Annotated
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 
+from gyrodyn.cli.gimbal import drift_app
 from gyrodyn.cli.gyroframe import derive_app, simulate_app
 from gyrodyn.errors import GyrodynWarning, InputError
 
@@ -31,6 +33,7 @@ floquet_app = typer.Typer(
 app.add_typer(floquet_app, name="floquet")
 app.add_typer(derive_app, name="derive")
 app.add_typer(simulate_app, name="simulate")
+app.add_typer(drift_app, name="drift")
 
 JsonFlag = Annotated[bool, typer.Option("--json", help="Print one JSON object instead of a table.")]
 
@@ -50,7 +53,7 @@ def _emit(obj: dict, as_json: bool, table_fn) -> None:
 @app.command()
 def reproduce(
     paper: Annotated[
-        str, typer.Argument(help="Which paper: merkin1961, koshlyakov1959, or all.")
+        str, typer.Argument(help="Which paper: merkin1961, koshlyakov1959, kuzmina1985, or all.")
     ] = "all",
     as_json: JsonFlag = False,
     out: Annotated[
@@ -80,7 +83,7 @@ def reproduce(
                 console.print(truncation_table(r["truncation_mu"]))
             if "misprints" in r:
                 for eq_, text in r["misprints"].items():
-                    console.print(f"[bold]Seed text, {eq_}:[/] {text}")
+                    console.print(f"[bold]Seed text, {escape(eq_)}:[/] {escape(text)}")
             if "discrepancy" in r:
                 console.print(
                     "[bold]Printed vs physical parameters:[/] " + r["discrepancy"]["explanation"]

@@ -2,8 +2,19 @@
 
 from gyrodyn.reproduce.checks import Check
 from gyrodyn.reproduce.koshlyakov1959 import reproduce_koshlyakov1959
+from gyrodyn.reproduce.kuzmina1985 import reproduce_kuzmina1985
 from gyrodyn.reproduce.merkin1961 import reproduce_merkin1961
 
-PAPERS = {"merkin1961": reproduce_merkin1961, "koshlyakov1959": reproduce_koshlyakov1959}
+PAPERS = {
+    "merkin1961": reproduce_merkin1961,
+    "koshlyakov1959": reproduce_koshlyakov1959,
+    "kuzmina1985": reproduce_kuzmina1985,
+}
 
-__all__ = ["PAPERS", "Check", "reproduce_koshlyakov1959", "reproduce_merkin1961"]
+__all__ = [
+    "PAPERS",
+    "Check",
+    "reproduce_koshlyakov1959",
+    "reproduce_kuzmina1985",
+    "reproduce_merkin1961",
+]

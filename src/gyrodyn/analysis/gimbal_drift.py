@@ -1,0 +1,214 @@
+"""Drift of a gimbaled gyroscope over one nutation period (Kuzmina 1985): every estimate at once.
+
+For given initial rates the analysis reports, at t = T (the period of the first
+approximation):
+
+* the exact ``(alpha(T) - alpha0)/T``, by tight integration of (2.1) (DOP853, checked with
+  Radau);
+* the second approximation alpha^(2)(T) of (1.3), integrated from the hierarchy and enclosed
+  rigorously (``acb.integral``);
+* Kuzmina's bound (2.8), computed rigorously in ball arithmetic, when (2.7) holds;
+* the true nutation period (an event on beta' = 0, checked by quadrature) and the mean drift
+  rate over it;
+* the Magnus mean drift by averaging.
+
+Why the numbers differ: over the true period the first-order nutation closes and the mean
+drift is second order, close to Magnus's value. At t = T it does not close: the nonlinear
+nutation is slower (its period is longer by a relative amount of the order of the amplitude),
+so the first-order oscillation of alpha, of amplitude ~ alpha'0/omega, is caught a phase short
+of its start, and that phase error divided by T is of the same order as the drift itself.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from gyrodyn.bounds.aposteriori import AposterioriBound, remainder_bound
+from gyrodyn.bounds.successive import successive_approximations
+from gyrodyn.models.gimbal_gyroscope import GimbalGyroscope
+
+__all__ = ["GimbalDrift", "analyze_gimbal_drift", "true_nutation_period"]
+
+EXPLANATION = (
+    "drift_over_T is (alpha(T) - alpha0)/T at T = 2 pi sqrt(I B0)/(H |cos beta0|), the period "
+    "of the linearized nutation. The true (nonlinear) nutation is slower, so at t = T the "
+    "first-order oscillation of alpha (amplitude ~ alpha'0/omega) has not closed, and its phase "
+    "error adds a term of the same order as the drift itself. mean_drift is the mean rate over "
+    "the true period, where the oscillation closes: a second-order effect, which the Magnus "
+    "formula (averaging, lowest order in the rates) approximates; they differ at the next "
+    "order in the amplitude."
+)
+
+
+def true_nutation_period(
+    gyro: GimbalGyroscope, beta0_rad: float, alpha_rate0: float, beta_rate0: float
+) -> tuple[float, float]:
+    """``(period_s, alpha advance over it)`` from a Poincare section of (2.1).
+
+    The section is beta' = 0 crossed in the direction of the initial motion's first such
+    crossing after the start's phase repeats: with beta'0 = 0 the start itself lies on it, and
+    the period is the second crossing. Integrated with DOP853 at rtol 1e-13.
+    """
+    T = gyro.nutation_period_s(beta0_rad)
+    y0 = np.array([0.0, beta0_rad, alpha_rate0, beta_rate0])
+    # section through the start: the plane beta = beta0 crossed with the sign of beta' at the
+    # start, or beta' = 0 with the sign of beta'' when the start is a turning point
+    if beta_rate0 != 0.0:
+
+        def section(t, y):
+            return y[1] - beta0_rad
+
+        section.direction = 1.0 if beta_rate0 > 0 else -1.0
+    else:
+        bdd = gyro.rhs(0.0, y0)[3]
+
+        def section(t, y):
+            return y[3]
+
+        section.direction = 1.0 if bdd > 0 else -1.0
+    sol = solve_ivp(
+        gyro.rhs, (0.0, 3 * T), y0, method="DOP853", rtol=1e-13, atol=1e-16, events=section,
+        dense_output=True,
+    )  # fmt: skip
+    times = [t for t in sol.t_events[0] if t > 0.25 * T]
+    if not times:
+        raise RuntimeError("no return to the Poincare section within 3 T")
+    P = float(times[0])
+    return P, float(sol.sol(P)[0])
+
+
+@dataclass(frozen=True)
+class GimbalDrift:
+    """Results of :func:`analyze_gimbal_drift` (SI units: s, rad, rad/s).
+
+    ``to_dict`` gives the JSON contract of ``gyrodyn drift gimbal`` and
+    ``gyrodyn reproduce kuzmina1985``.
+    """
+
+    beta0_rad: float
+    alpha_rate0: float
+    beta_rate0: float
+    T: float
+    time_scale_s: float
+    drift_over_T: float
+    drift_over_T_radau: float
+    alpha1_T: float
+    alpha2_T: float
+    alpha2_T_enclosure: tuple[float, float]
+    alpha3_T: float
+    bound: AposterioriBound
+    mean_drift: float
+    mean_drift_quadrature: float
+    true_period: float
+    true_period_quadrature: float
+    magnus_drift: float
+
+    @property
+    def drift_bound(self) -> tuple[float, float] | None:
+        """Rigorous ``[lo, hi]`` for (alpha(T) - alpha0)/T, or None where (2.7) fails."""
+        enc = self.bound.enclosure()
+        if enc is None:
+            return None
+        return (float(enc.lower()) / self.T, float(enc.upper()) / self.T)
+
+    def to_dict(self) -> dict:
+        b = self.bound
+        bound = self.drift_bound
+
+        def f(x):
+            return None if x is None else float(x.mid())
+
+        def up(x):
+            return None if x is None else float(x.upper())
+
+        return {
+            "beta0_deg": math.degrees(self.beta0_rad),
+            "alpha_rate0": self.alpha_rate0,
+            "beta_rate0": self.beta_rate0,
+            "T": self.T,
+            "time_scale_s": self.time_scale_s,
+            "drift_over_T": self.drift_over_T,
+            "drift_bound": None if bound is None else list(bound),
+            "drift_bound_applies": b.holds,
+            "drift_bound_reason": b.reason,
+            "alpha1_T": self.alpha1_T,
+            "alpha2_T": self.alpha2_T,
+            "alpha2_T_enclosure": list(self.alpha2_T_enclosure),
+            "alpha3_T": self.alpha3_T,
+            "second_approximation_drift": self.alpha2_T / self.T,
+            "mean_drift": self.mean_drift,
+            "true_period": self.true_period,
+            "magnus_drift": self.magnus_drift,
+            "bound_terms": {
+                "a": f(b.a),
+                "b": f(b.b),
+                "c": f(b.c),
+                "a1": f(b.a1),
+                "b1": f(b.b1),
+                "c1_star": up(b.c1_star),
+                "v_star": up(b.v_star),
+                "box_radius": b.box_radius,
+                "remainder_rad": up(b.remainder),
+                "units": "scaled variables of (2.2): angles in rad, rates times t*",
+            },
+            "cross_checks": {
+                "drift_over_T_radau": self.drift_over_T_radau,
+                "mean_drift_quadrature": self.mean_drift_quadrature,
+                "true_period_quadrature": self.true_period_quadrature,
+            },
+            "explanation": EXPLANATION,
+        }
+
+
+def analyze_gimbal_drift(
+    gyro: GimbalGyroscope,
+    beta0_rad: float,
+    alpha_rate0: float,
+    beta_rate0: float,
+    *,
+    pieces: int = 400,
+) -> GimbalDrift:
+    """Exact drift, successive approximations, Kuzmina's rigorous bound and Magnus's drift."""
+    T = gyro.nutation_period_s(beta0_rad)
+    ts = gyro.time_scale_s(beta0_rad)
+    exact = gyro.simulate(beta0_rad, alpha_rate0, beta_rate0, T)
+    radau = gyro.simulate(
+        beta0_rad, alpha_rate0, beta_rate0, T, method="Radau", rtol=1e-12, atol=1e-15
+    )
+    problem = gyro.scaled_problem(beta0_rad)
+    x0 = [0.0, 0.0, ts * alpha_rate0, ts * beta_rate0]
+    tau_T = T / ts
+    approx = successive_approximations(problem, x0, np.array([0.0, tau_T]), 3)
+    bound = remainder_bound(
+        problem,
+        lambda s: gyro.cauchy_matrix(beta0_rad, s, balls=True),
+        x0,
+        tau_T,
+        pieces=pieces,
+    )
+    P, advance = true_nutation_period(gyro, beta0_rad, alpha_rate0, beta_rate0)
+    nut = gyro.nutation(beta0_rad, alpha_rate0, beta_rate0)
+    enc2 = bound.x2_target
+    return GimbalDrift(
+        beta0_rad=beta0_rad,
+        alpha_rate0=alpha_rate0,
+        beta_rate0=beta_rate0,
+        T=T,
+        time_scale_s=ts,
+        drift_over_T=float(exact.sol(T)[0]) / T,
+        drift_over_T_radau=float(radau.y[0, -1]) / T,
+        alpha1_T=float(approx.terms[0][-1, 0]),
+        alpha2_T=float(approx.terms[1][-1, 0]),
+        alpha2_T_enclosure=(float(enc2.lower()), float(enc2.upper())),
+        alpha3_T=float(approx.terms[2][-1, 0]),
+        bound=bound,
+        mean_drift=advance / P,
+        mean_drift_quadrature=nut.mean_drift_rad_s,
+        true_period=P,
+        true_period_quadrature=nut.period_s,
+        magnus_drift=gyro.magnus_drift_rad_s(beta0_rad, alpha_rate0, beta_rate0),
+    )
