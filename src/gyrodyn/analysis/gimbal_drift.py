@@ -29,6 +29,7 @@ from scipy.integrate import solve_ivp
 
 from gyrodyn.bounds.aposteriori import AposterioriBound, remainder_bound
 from gyrodyn.bounds.successive import successive_approximations
+from gyrodyn.bounds.theorem import TheoremConstants, theorem_constants
 from gyrodyn.models.gimbal_gyroscope import GimbalGyroscope
 
 __all__ = ["GimbalDrift", "analyze_gimbal_drift", "true_nutation_period"]
@@ -106,6 +107,28 @@ class GimbalDrift:
     true_period: float
     true_period_quadrature: float
     magnus_drift: float
+    theorem: dict[int, TheoremConstants]
+    eps: float
+
+    def theorem_summary(self) -> dict:
+        """The theorem's constants (sect. 1) and whether they cover this initial condition."""
+        out = {}
+        tau_T = self.T / self.time_scale_s
+        for n, tc in self.theorem.items():
+            applies = self.eps <= tc.eps_star and tau_T <= tc.time_limit(self.eps)
+            out[f"n{n}"] = {
+                **tc.to_dict(),
+                "eps": self.eps,
+                "applies": applies,
+                "bound_at_T_rad": tc.bound(self.eps, tau_T) if applies else None,
+                "note": (
+                    "covers this initial condition"
+                    if applies
+                    else f"eps = {self.eps:.3g} exceeds eps_* = {tc.eps_star:.3g}: the theorem's "
+                    "constants are worst-case; the a-posteriori bound (2.8) is the usable one"
+                ),
+            }
+        return out
 
     @property
     def drift_bound(self) -> tuple[float, float] | None:
@@ -160,6 +183,7 @@ class GimbalDrift:
                 "mean_drift_quadrature": self.mean_drift_quadrature,
                 "true_period_quadrature": self.true_period_quadrature,
             },
+            "theorem": self.theorem_summary(),
             "explanation": EXPLANATION,
         }
 
@@ -193,6 +217,20 @@ def analyze_gimbal_drift(
     P, advance = true_nutation_period(gyro, beta0_rad, alpha_rate0, beta_rate0)
     nut = gyro.nutation(beta0_rad, alpha_rate0, beta_rate0)
     enc2 = bound.x2_target
+    eps = max(abs(v) for v in x0)
+    _, omega, _ = gyro.linear_parameters(beta0_rad)
+    theorem = {}
+    for n in (1, 2):
+        # the validity interval T eps^-theta must reach tau_T at this eps
+        theta = 0.5
+        theorem[n] = theorem_constants(
+            problem,
+            lambda s: gyro.cauchy_matrix(beta0_rad, s, balls=True),
+            2 * math.pi / abs(omega),
+            n=n,
+            T=tau_T * eps**theta * (1 + 1e-9),  # just past tau_T, against rounding
+            theta=theta,
+        )
     return GimbalDrift(
         beta0_rad=beta0_rad,
         alpha_rate0=alpha_rate0,
@@ -211,4 +249,6 @@ def analyze_gimbal_drift(
         true_period=P,
         true_period_quadrature=nut.period_s,
         magnus_drift=gyro.magnus_drift_rad_s(beta0_rad, alpha_rate0, beta_rate0),
+        theorem=theorem,
+        eps=eps,
     )
