@@ -134,7 +134,7 @@ def remainder_bound(
         ``flow(sigma)`` returns the N x N Cauchy matrix ``U(sigma, 0) = exp(A sigma)`` as nested
         lists of balls, for a ball (arb or acb) sigma; a closed form from the model.
     x0 : sequence of float
-        Initial state (decimal floats, taken exactly).
+        Initial state, taken exactly (the binary value of each float).
     tau : float
         The time at which to bound (in the problem's time unit).
     pieces : int
@@ -169,8 +169,8 @@ def remainder_bound(
     old_prec = ctx.prec
     ctx.prec = prec
     try:
-        x0b = [arb(repr(float(v))) for v in x0]
-        tau_b = arb(repr(float(tau)))
+        x0b = [arb(float(v)) for v in x0]  # exact: a double is an arb midpoint
+        tau_b = arb(float(tau))
 
         def x1(s):
             U = flow(s)

@@ -65,7 +65,7 @@ def drift_gimbal(
             return float(q.to("kg*m^2").magnitude)
         except Exception as exc:
             raise InputError(name, f"cannot read {text!r} as a moment of inertia",
-                             "e.g. '6 gf*cm*s^2' or '5.9e-6 kg*m^2'") from exc  # fmt: skip
+                             "e.g. '6 gf*cm*s^2' or '5.884e-4 kg*m^2'") from exc  # fmt: skip
 
     try:
         if not 1 <= pieces <= 100_000:

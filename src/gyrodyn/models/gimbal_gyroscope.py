@@ -160,7 +160,9 @@ class GimbalGyroscope:
         Averaging (derived in docs/kuzmina1985.md; for D = 0 the classical Magnus formula)::
 
             <alpha'> = -sin(beta0) (I alpha'0^2 + B0 beta'0^2) / (2 H cos^2 beta0)
-                       * (1 - D cos^2(beta0) / I),      I = I(beta0)
+                       * (1 + D cos^2(beta0) / I),      I = I(beta0)
+
+        (the last factor is I0 / I(beta0))
 
         i.e. minus the nutation energy times tan(beta0) / (H cos(beta0)).
         """
@@ -168,7 +170,7 @@ class GimbalGyroscope:
         inertia = float(self.inertia(beta0_rad))
         s, c2 = math.sin(beta0_rad), math.cos(beta0_rad) ** 2
         energy2 = inertia * alpha_rate0**2 + self.B0_kg_m2 * beta_rate0**2
-        return -s * energy2 / (2 * self.H_N_m_s * c2) * (1 - self.D_kg_m2 * c2 / inertia)
+        return -s * energy2 / (2 * self.H_N_m_s * c2) * (1 + self.D_kg_m2 * c2 / inertia)
 
     def scaled_problem(self, beta0_rad: float, time_scale_s: float | None = None) -> CauchyProblem:
         """System (2.2) in tau = t / t*: x = (alpha - alpha0, beta - beta0, t* alpha', t* beta').
