@@ -16,6 +16,7 @@ import typer
 from rich.console import Console
 from rich.markup import escape
 
+from gyrodyn.cli.chart import chart_app
 from gyrodyn.cli.gimbal import drift_app
 from gyrodyn.cli.gyroframe import derive_app, simulate_app
 from gyrodyn.errors import GyrodynWarning, InputError
@@ -34,6 +35,7 @@ app.add_typer(floquet_app, name="floquet")
 app.add_typer(derive_app, name="derive")
 app.add_typer(simulate_app, name="simulate")
 app.add_typer(drift_app, name="drift")
+app.add_typer(chart_app, name="chart")
 
 JsonFlag = Annotated[bool, typer.Option("--json", help="Print one JSON object instead of a table.")]
 

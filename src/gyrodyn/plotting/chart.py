@@ -1,0 +1,74 @@
+"""Stability charts (Koshlyakov 1959's criterion (3.8) over a parameter plane)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from gyrodyn.stability.lyapunov import ReciprocalVerdict
+
+__all__ = ["VERDICT_COLOURS", "plot_stability_chart"]
+
+#: Colour of each verdict (and of points whose integration failed).
+VERDICT_COLOURS = {
+    "FAILED": "#000000",
+    ReciprocalVerdict.STABLE.name: "#d9f0d3",
+    ReciprocalVerdict.UNSTABLE_REAL_POSITIVE.name: "#d6604d",
+    ReciprocalVerdict.UNSTABLE_REAL_NEGATIVE.name: "#4393c3",
+    ReciprocalVerdict.UNSTABLE_COMPLEX.name: "#f4a582",
+    ReciprocalVerdict.UNDECIDED.name: "#bababa",
+}
+_LABELS = {
+    "FAILED": "integration failed",
+    "STABLE": "stable (3.8)",
+    "UNSTABLE_REAL_POSITIVE": "unstable, rho = +1 type",
+    "UNSTABLE_REAL_NEGATIVE": "unstable, rho = -1 type",
+    "UNSTABLE_COMPLEX": "unstable, complex quadruple (Krein)",
+    "UNDECIDED": "undecided (on a boundary)",
+}
+
+
+def plot_stability_chart(ds, *, mark: tuple[float, float] | None = None, title: str | None = None):
+    """Verdict regions, boundary contours of (3.8) and an operating point.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        From :func:`gyrodyn.sweep.run_chart`.
+    mark : (x, y), optional
+        A point to mark, in the axes' display units (e.g. the paper's operating point).
+
+    Returns
+    -------
+    fig, ax
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import BoundaryNorm, ListedColormap
+    from matplotlib.patches import Patch
+
+    names = list(VERDICT_COLOURS)
+    cmap = ListedColormap([VERDICT_COLOURS[n] for n in names])
+    norm = BoundaryNorm(np.arange(-1.5, len(names) - 0.5), cmap.N)
+    x, y = ds["x"].values, ds["y"].values
+    fig, ax = plt.subplots(figsize=(7.5, 5.5), constrained_layout=True)
+    ax.pcolormesh(x, y, ds["verdict"].values, cmap=cmap, norm=norm, shading="nearest")
+    styles = {"margin_krein": "-", "margin_plus_one": "--", "margin_minus_one": ":"}
+    for var, ls in styles.items():
+        values = np.ma.masked_invalid(ds[var].values)
+        if values.count() and values.min() < 0 < values.max():
+            ax.contour(x, y, values, levels=[0.0], colors="k", linewidths=0.8, linestyles=ls)
+    present = set(np.unique(ds["verdict"].values).tolist())
+    handles = [
+        Patch(color=VERDICT_COLOURS[n], label=_LABELS[n])
+        for code, n in enumerate(names, start=-1)
+        if code in present
+    ]
+    if mark is not None:
+        ax.plot(*mark, marker="*", color="k", markersize=12, linestyle="none")
+        handles.append(plt.Line2D([], [], marker="*", color="k", linestyle="none",
+                                  markersize=10, label="operating point"))  # fmt: skip
+    ax.legend(handles=handles, loc="upper right", fontsize="small", framealpha=0.9)
+    ax.set_xlabel(f"{ds['x'].attrs.get('long_name', 'x')} ({ds['x'].attrs.get('units', '')})")
+    ax.set_ylabel(f"{ds['y'].attrs.get('long_name', 'y')} ({ds['y'].attrs.get('units', '')})")
+    ax.set_title(title or f"{ds.attrs.get('model', '')}, form {ds.attrs.get('form', '')}: "
+                 "Lyapunov's criterion (3.8)", fontsize="medium")  # fmt: skip
+    return fig, ax

@@ -1,0 +1,324 @@
+"""Stability charts of the two-rotor gyrocompass over a parameter plane, chunked and resumable.
+
+A chart is a grid over two named parameters (the others fixed). The grid is cut into chunks
+of ``chunk_size`` points (row-major over (y, x)); each chunk is one batched Floquet problem
+(:func:`evaluate_chunk`, a pure function of the chart and the chunk's index range), written to
+its own file in the work directory as soon as it is done. A rerun with the same chart finds the
+finished chunks and computes only the rest; a different chart refuses the directory. Chunks
+run in-process, or on a ``dask.distributed`` cluster, with the same results bit for bit (the
+same function on the same chunk).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import warnings
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from gyrodyn.constants.earth import EARTH, KNOT_M_S
+from gyrodyn.errors import GyrodynWarning, InputError
+from gyrodyn.models.two_rotor_gyrocompass import (
+    GRAM_FORCE_CM_N_M,
+    TwoRotorGyrocompass,
+    two_rotor_system,
+)
+from gyrodyn.scenarios.ship import Maneuver
+from gyrodyn.stability.floquet import MonodromyStatus
+from gyrodyn.stability.lyapunov import ReciprocalVerdict, boundary_margins
+from gyrodyn.stability.solve import solve_floquet
+from gyrodyn.sweep.grid import PARAMETERS, Axis
+
+__all__ = ["DEFAULTS", "TwoRotorChart", "evaluate_chunk", "run_chart"]
+
+#: Fixed values (SI) for the parameters a chart does not vary: Koshlyakov 1959, sect. 4.
+DEFAULTS = {
+    "speed": 30 * KNOT_M_S,
+    "circulation-period": 240.0,
+    "latitude": np.radians(80.0),
+    "initial-course": 0.0,
+    "Pl": 4550 * GRAM_FORCE_CM_N_M,
+    "s": 200 * GRAM_FORCE_CM_N_M,
+    "2B": 21e4 * GRAM_FORCE_CM_N_M,
+}
+
+#: Per-point result arrays of a chunk and their dtypes.
+FIELDS = {
+    "A1": np.float64,
+    "A2": np.float64,
+    "max_abs_rho": np.float64,
+    "log_max_abs_rho": np.float64,
+    "growth_rate": np.float64,
+    "verdict": np.int8,
+    "status": np.int8,
+    "error_estimate": np.float64,
+}
+
+
+@dataclass(frozen=True)
+class TwoRotorChart:
+    """A chart of Lyapunov's verdict (3.8) for the two-rotor gyrocompass on circulations.
+
+    Parameters
+    ----------
+    x, y : Axis
+        The two varied parameters (names from :data:`gyrodyn.sweep.grid.PARAMETERS`).
+    fixed : dict
+        SI values of the other parameters; missing ones take :data:`DEFAULTS`.
+    form : {"simplified", "exact", "full"}
+    rtol : float
+    chunk_size : int
+        Points per batched Floquet problem (memory is bounded by this, not by the chart).
+    """
+
+    x: Axis
+    y: Axis
+    fixed: dict = field(default_factory=dict)
+    form: str = "simplified"
+    rtol: float = 1e-10
+    chunk_size: int = 4096
+
+    def __post_init__(self) -> None:
+        if self.x.name == self.y.name:
+            raise InputError("--y", f"the same parameter as --x ({self.x.name})", "two different")
+        unknown = set(self.fixed) - set(PARAMETERS)
+        if unknown:
+            raise InputError(
+                "fixed", f"unknown parameters {sorted(unknown)}", ", ".join(PARAMETERS)
+            )
+        if self.form not in ("simplified", "exact", "full"):
+            raise InputError("--form", f"got {self.form!r}", "simplified, exact or full")
+        if not (0 < self.rtol < 1e-3):
+            raise InputError("--rtol", f"got {self.rtol!r}", "0 < rtol < 1e-3")
+        if not (1 <= self.chunk_size <= 1_000_000):
+            raise InputError("--chunk", f"got {self.chunk_size}", "1 to 1000000 points")
+        lat = self.values("latitude")
+        if np.any(np.abs(lat) >= np.pi / 2) or (self.form != "full" and np.any(np.abs(lat) < 1e-6)):
+            raise InputError(
+                "latitude",
+                f"range {np.degrees(lat.min()):.6g}..{np.degrees(lat.max()):.6g} deg",
+                "0 < |latitude| < 90 deg (latitude 0 only with --form full)",
+            )
+        for name in ("circulation-period", "Pl", "s", "2B"):
+            if np.any(self.values(name) <= 0):
+                raise InputError(name, "not all values are > 0", f"{name} > 0")
+        if np.any(self.values("speed") < 0):
+            raise InputError("speed", "negative values", "speed >= 0")
+
+    # ------------------------------------------------------------------------------------
+    @property
+    def shape(self) -> tuple[int, int]:
+        return (self.y.values.size, self.x.values.size)
+
+    @property
+    def n_points(self) -> int:
+        return self.shape[0] * self.shape[1]
+
+    def values(self, name: str) -> np.ndarray:
+        """All values a parameter takes in the chart (SI)."""
+        if name == self.x.name:
+            return self.x.values
+        if name == self.y.name:
+            return self.y.values
+        return np.atleast_1d(self.fixed.get(name, DEFAULTS[name]))
+
+    def chunks(self) -> list[tuple[int, int]]:
+        n, c = self.n_points, self.chunk_size
+        return [(i, min(i + c, n)) for i in range(0, n, c)]
+
+    def describe(self) -> dict:
+        """Everything that determines the results (the key of a work directory)."""
+        fixed = {
+            k: float(self.fixed.get(k, DEFAULTS[k]))
+            for k in PARAMETERS
+            if k not in (self.x.name, self.y.name)
+        }
+        return {
+            "model": "two-rotor gyrocompass, Koshlyakov 1959",
+            "form": self.form,
+            "rtol": self.rtol,
+            "chunk_size": self.chunk_size,
+            "x": {**self.x.describe(), "si": self.x.values.tolist()},
+            "y": {**self.y.describe(), "si": self.y.values.tolist()},
+            "fixed_si": fixed,
+        }
+
+    def key(self) -> str:
+        text = json.dumps(self.describe(), sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+    def point_parameters(self, start: int, stop: int) -> dict[str, np.ndarray]:
+        """SI parameter values of the flat points ``start..stop-1`` (row-major over (y, x))."""
+        idx = np.arange(start, stop)
+        iy, ix = np.divmod(idx, self.shape[1])
+        out = {}
+        for name in PARAMETERS:
+            if name == self.x.name:
+                out[name] = self.x.values[ix]
+            elif name == self.y.name:
+                out[name] = self.y.values[iy]
+            else:
+                out[name] = np.full(idx.size, float(self.fixed.get(name, DEFAULTS[name])))
+        return out
+
+
+def evaluate_chunk(chart: TwoRotorChart, start: int, stop: int) -> dict[str, np.ndarray]:
+    """Floquet analysis of the chart points ``start..stop-1`` as one batch (pure function)."""
+    p = chart.point_parameters(start, stop)
+    compass = TwoRotorGyrocompass(p["Pl"], p["s"], p["2B"], EARTH)
+    motion = Maneuver.circulation(
+        p["latitude"], p["speed"], p["circulation-period"], p["initial-course"]
+    )
+    with warnings.catch_warnings():
+        # tuning and mu warnings are per chart, reported once by the caller
+        warnings.simplefilter("ignore", GyrodynWarning)
+        sol = solve_floquet(two_rotor_system(compass, motion, chart.form), rtol=chart.rtol)
+    rho = np.abs(sol.multipliers[..., 0])
+    ok = sol.monodromy.status == MonodromyStatus.OK.code
+    out = {
+        "A1": np.where(ok, sol.A1, np.nan),
+        "A2": np.where(ok, sol.A2, np.nan),
+        "max_abs_rho": np.where(ok, rho, np.nan),
+        "log_max_abs_rho": np.where(ok, np.log(np.maximum(rho, 1e-300)), np.nan),
+        "growth_rate": np.where(ok, sol.growth_rate, np.nan),
+        "verdict": np.where(ok, sol.verdict, -1),
+        "status": sol.monodromy.status,
+        "error_estimate": sol.monodromy.error_estimate,
+    }
+    return {k: np.asarray(v, dtype=FIELDS[k]).reshape(-1) for k, v in out.items()}
+
+
+def _chunk_path(workdir: Path, k: int) -> Path:
+    return workdir / f"chunk_{k:06d}.npz"
+
+
+def _prepare_workdir(chart: TwoRotorChart, workdir: Path) -> None:
+    workdir.mkdir(parents=True, exist_ok=True)
+    spec = workdir / "chart.json"
+    key = chart.key()
+    if spec.exists():
+        stored = json.loads(spec.read_text())
+        if stored.get("key") != key:
+            raise InputError(
+                "--workdir",
+                f"{workdir} holds the chunks of another chart (key {stored.get('key')})",
+                f"an empty directory or one of this chart (key {key})",
+                "Delete it, or pass another --workdir",
+            )
+    else:
+        spec.write_text(json.dumps({"key": key, **chart.describe()}, indent=1))
+
+
+def _save(path: Path, result: dict) -> None:
+    tmp = path.with_suffix(".tmp.npz")
+    np.savez(tmp, **result)
+    os.replace(tmp, path)  # atomic: a crash never leaves a half-written chunk
+
+
+def run_chart(
+    chart: TwoRotorChart,
+    workdir: str | Path,
+    *,
+    client=None,
+    progress: Callable[[int, int], None] | None = None,
+):
+    """Compute (or resume) a chart; returns an ``xarray.Dataset``.
+
+    Parameters
+    ----------
+    workdir : path
+        Where finished chunks live; a rerun resumes from them.
+    client : dask.distributed.Client, optional
+        Run the missing chunks on that cluster instead of in-process.
+    progress : callable, optional
+        ``progress(done, total)`` after each chunk.
+    """
+    workdir = Path(workdir)
+    _prepare_workdir(chart, workdir)
+    chunks = chart.chunks()
+    todo = [k for k in range(len(chunks)) if not _chunk_path(workdir, k).exists()]
+    done = len(chunks) - len(todo)
+    if progress:
+        progress(done, len(chunks))
+    if client is None:
+        for k in todo:
+            _save(_chunk_path(workdir, k), evaluate_chunk(chart, *chunks[k]))
+            done += 1
+            if progress:
+                progress(done, len(chunks))
+    else:
+        from distributed import as_completed
+
+        futures = {
+            client.submit(
+                evaluate_chunk, chart, *chunks[k], pure=True, key=f"chunk-{chart.key()}-{k}"
+            ): k
+            for k in todo
+        }
+        for fut in as_completed(futures):
+            _save(_chunk_path(workdir, futures[fut]), fut.result())
+            done += 1
+            if progress:
+                progress(done, len(chunks))
+    return assemble(chart, workdir)
+
+
+def assemble(chart: TwoRotorChart, workdir: str | Path):
+    """The chart as an ``xarray.Dataset`` from its chunk files."""
+    import xarray as xr
+
+    workdir = Path(workdir)
+    flat = {k: np.empty(chart.n_points, dtype=t) for k, t in FIELDS.items()}
+    for k, (a, b) in enumerate(chart.chunks()):
+        with np.load(_chunk_path(workdir, k)) as data:
+            for name in FIELDS:
+                flat[name][a:b] = data[name]
+    ny, nx = chart.shape
+    dims = ("y", "x")
+    krein, plus, minus = boundary_margins(flat["A1"], flat["A2"])
+    verdict_names = [v.name for v in ReciprocalVerdict]
+    data_vars = {
+        "A1": (dims, flat["A1"].reshape(ny, nx), {"long_name": "Lyapunov's A1 (3.9)"}),
+        "A2": (dims, flat["A2"].reshape(ny, nx), {"long_name": "Lyapunov's A2 (3.10)"}),
+        "max_abs_rho": (dims, flat["max_abs_rho"].reshape(ny, nx), {"long_name": "max |rho|"}),
+        "log_max_abs_rho": (dims, flat["log_max_abs_rho"].reshape(ny, nx), {"long_name": "log max |rho|"}),
+        "growth_rate": (dims, flat["growth_rate"].reshape(ny, nx), {"units": "1/s", "long_name": "max log|rho| / T"}),
+        "verdict": (
+            dims, flat["verdict"].reshape(ny, nx),
+            {"long_name": "Lyapunov verdict (3.8)", "flag_values": list(range(len(verdict_names))),
+             "flag_meanings": " ".join(verdict_names), "missing_value": -1},
+        ),
+        "status": (
+            dims, flat["status"].reshape(ny, nx),
+            {"long_name": "integration status", "flag_values": list(range(len(MonodromyStatus))),
+             "flag_meanings": " ".join(s.name for s in MonodromyStatus)},
+        ),
+        "error_estimate": (dims, flat["error_estimate"].reshape(ny, nx), {"long_name": "estimated relative error of M"}),
+        "margin_krein": (dims, krein.reshape(ny, nx), {"long_name": "A1^2 - 4(A2 - 2): Krein-collision boundary"}),
+        "margin_plus_one": (dims, plus.reshape(ny, nx), {"long_name": "A2 + 2 + 2 A1: rho = +1 boundary"}),
+        "margin_minus_one": (dims, minus.reshape(ny, nx), {"long_name": "A2 + 2 - 2 A1: rho = -1 boundary"}),
+    }  # fmt: skip
+    coords = {
+        "x": ("x", chart.x.display, {"units": chart.x.parameter.display_unit,
+                                     "long_name": chart.x.parameter.long_name,
+                                     "parameter": chart.x.name}),
+        "y": ("y", chart.y.display, {"units": chart.y.parameter.display_unit,
+                                     "long_name": chart.y.parameter.long_name,
+                                     "parameter": chart.y.name}),
+    }  # fmt: skip
+    desc = chart.describe()
+    attrs = {
+        "model": desc["model"],
+        "form": chart.form,
+        "rtol": chart.rtol,
+        "chunk_size": chart.chunk_size,
+        "chart_key": chart.key(),
+        "fixed_parameters_si": json.dumps(desc["fixed_si"]),
+        "source": "Koshlyakov 1959, Lyapunov's criterion (3.8) on the monodromy matrix",
+    }
+    return xr.Dataset(data_vars, coords=coords, attrs=attrs)
