@@ -22,6 +22,7 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_monodromy.py
+	$(BIN)/python benchmarks/bench_chart.py
 
 clean:
 	rm -rf $(VENV) reproduction

@@ -17,8 +17,39 @@ from gyrodyn.stability.lyapunov import (
     symplecticity_residual,
     verdicts,
 )
+from gyrodyn.stability.taylor import TrigPolynomialSystem, monodromy_trig
 
-__all__ = ["FloquetSolution", "max_amplification", "solve_floquet"]
+__all__ = ["FloquetSolution", "floquet_monodromy", "max_amplification", "solve_floquet"]
+
+#: Harmonics above which "auto" leaves the Taylor path (its cost grows like K p^2).
+AUTO_MAX_HARMONICS = 8
+
+
+def floquet_monodromy(
+    system: LinearPeriodicSystem, *, rtol: float = 1e-10, method: str = "auto"
+) -> MonodromyResult:
+    """Monodromy matrices by the best available path.
+
+    ``method="taylor"``: the structured fast path (:mod:`gyrodyn.stability.taylor`) on the
+    Fourier form of A(t); refused if A(t) is not a trigonometric polynomial (to rtol) with at
+    most 64 harmonics. ``"auto"``: Taylor when A(t) has at most ``AUTO_MAX_HARMONICS``
+    harmonics, else the batched Runge-Kutta engine (:func:`monodromy`). Any other value is
+    passed to :func:`monodromy` (``"dop54"``...).
+    """
+    if method in ("auto", "taylor"):
+        K = AUTO_MAX_HARMONICS if method == "auto" else 64
+        trig = TrigPolynomialSystem.from_function(system.matrix, system.period_s, max_harmonics=K)
+        resolved = bool(np.all(trig.truncation * trig.period_s <= 0.01 * rtol))
+        if resolved:
+            return monodromy_trig(trig, rtol=rtol)
+        if method == "taylor":
+            raise InputError(
+                "method",
+                "A(t) is not a trigonometric polynomial with <= 64 harmonics to within rtol",
+                "method='auto' or a Runge-Kutta method",
+            )
+        method = "auto"
+    return monodromy(system.matrix, system.period_s, rtol=rtol, method=method)
 
 
 @dataclass(frozen=True)
@@ -82,7 +113,7 @@ def solve_floquet(
             f"got n = {system.dimension}",
             "n = 4 (Lyapunov's reciprocal criterion (3.8) is for 4x4 systems)",
         )
-    res = monodromy(system.matrix, system.period_s, rtol=rtol, method=method)
+    res = floquet_monodromy(system, rtol=rtol, method=method)
     M = res.matrix
     A1, A2 = reciprocal_invariants(M)
     norm = np.max(np.abs(M), axis=(-2, -1))
