@@ -55,6 +55,12 @@ def chart_two_rotor(
     dask_local: Annotated[
         int | None, typer.Option(help="Start a local dask cluster with N workers.")
     ] = None,
+    adaptive: Annotated[
+        bool, typer.Option(help="Boundary-first: refine only near boundaries (no resume).")
+    ] = False,
+    levels: Annotated[
+        int, typer.Option(help="Adaptive: coarse lattice every 2^LEVELS points.")
+    ] = 4,
     as_json: Annotated[bool, typer.Option("--json", help="Print a JSON summary.")] = False,
 ) -> None:
     """Lyapunov's verdict (3.8) for the two-rotor gyrocompass (Koshlyakov 1959) on
@@ -93,17 +99,28 @@ def chart_two_rotor(
             from distributed import Client
 
             client = Client(scheduler)
+        if adaptive and (client is not None):
+            raise InputError("--adaptive", "with a dask cluster", "in-process (it is fast)")
         work = workdir or out.with_name(out.name + ".parts")
         bar = Progress(
             TextColumn("chart"), BarColumn(), MofNCompleteColumn(), TextColumn("chunks"),
             TimeRemainingColumn(), console=Console(stderr=True), transient=True,
             disable=as_json or not sys.stderr.isatty(),
         )  # fmt: skip
-        with bar:
-            task = bar.add_task("chunks", total=len(chart.chunks()))
-            ds = run_chart(
-                chart, work, client=client, progress=lambda d, n: bar.update(task, completed=d)
-            )
+        if adaptive:
+            from gyrodyn.sweep.adaptive import run_adaptive
+
+            try:
+                ds, _ = run_adaptive(chart, levels=levels)
+            except ValueError as exc:
+                raise InputError("--levels", str(exc), "axis counts k 2^LEVELS + 1") from None
+        else:
+            with bar:
+                task = bar.add_task("chunks", total=len(chart.chunks()))
+                ds = run_chart(
+                    chart, work, client=client,
+                    progress=lambda d, n: bar.update(task, completed=d),
+                )  # fmt: skip
     except InputError as exc:
         _fail(exc)
     finally:
@@ -140,7 +157,8 @@ def chart_two_rotor(
     }
     counts["FAILED"] = int(np.sum(ds["verdict"].values < 0))
     summary = {"points": int(chart.n_points), "verdicts": counts, "files": files,
-               "chart_key": ds.attrs["chart_key"]}  # fmt: skip
+               "chart_key": ds.attrs["chart_key"],
+               "evaluated": int(ds.attrs.get("evaluated_points", chart.n_points))}  # fmt: skip
     if as_json:
         typer.echo(json.dumps(summary, indent=2))
     else:

@@ -1,5 +1,6 @@
 """Parameter sweeps: stability charts over named parameter axes, chunked, resumable, distributable."""
 
+from gyrodyn.sweep.adaptive import run_adaptive
 from gyrodyn.sweep.chart import DEFAULTS, TwoRotorChart, assemble, evaluate_chunk, run_chart
 from gyrodyn.sweep.grid import PARAMETERS, Axis, Parameter
 
@@ -11,5 +12,6 @@ __all__ = [
     "TwoRotorChart",
     "assemble",
     "evaluate_chunk",
+    "run_adaptive",
     "run_chart",
 ]

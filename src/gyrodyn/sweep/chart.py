@@ -34,7 +34,7 @@ from gyrodyn.stability.lyapunov import ReciprocalVerdict, boundary_margins
 from gyrodyn.stability.solve import solve_floquet
 from gyrodyn.sweep.grid import PARAMETERS, Axis
 
-__all__ = ["DEFAULTS", "TwoRotorChart", "evaluate_chunk", "run_chart"]
+__all__ = ["DEFAULTS", "TwoRotorChart", "evaluate_chunk", "evaluate_points", "run_chart"]
 
 #: Fixed values (SI) for the parameters a chart does not vary: Koshlyakov 1959, sect. 4.
 DEFAULTS = {
@@ -154,7 +154,11 @@ class TwoRotorChart:
 
     def point_parameters(self, start: int, stop: int) -> dict[str, np.ndarray]:
         """SI parameter values of the flat points ``start..stop-1`` (row-major over (y, x))."""
-        idx = np.arange(start, stop)
+        return self.parameters_at(np.arange(start, stop))
+
+    def parameters_at(self, flat_index: np.ndarray) -> dict[str, np.ndarray]:
+        """SI parameter values at arbitrary flat indices (row-major over (y, x))."""
+        idx = np.asarray(flat_index, dtype=np.int64)
         iy, ix = np.divmod(idx, self.shape[1])
         out = {}
         for name in PARAMETERS:
@@ -169,7 +173,12 @@ class TwoRotorChart:
 
 def evaluate_chunk(chart: TwoRotorChart, start: int, stop: int) -> dict[str, np.ndarray]:
     """Floquet analysis of the chart points ``start..stop-1`` as one batch (pure function)."""
-    p = chart.point_parameters(start, stop)
+    return evaluate_points(chart, np.arange(start, stop))
+
+
+def evaluate_points(chart: TwoRotorChart, flat_index: np.ndarray) -> dict[str, np.ndarray]:
+    """Floquet analysis of the chart points at the given flat indices, as one batch."""
+    p = chart.parameters_at(flat_index)
     compass = TwoRotorGyrocompass(p["Pl"], p["s"], p["2B"], EARTH)
     motion = Maneuver.circulation(
         p["latitude"], p["speed"], p["circulation-period"], p["initial-course"]
@@ -270,8 +279,6 @@ def run_chart(
 
 def assemble(chart: TwoRotorChart, workdir: str | Path):
     """The chart as an ``xarray.Dataset`` from its chunk files."""
-    import xarray as xr
-
     workdir = Path(workdir)
     flat = {k: np.empty(chart.n_points, dtype=t) for k, t in FIELDS.items()}
     for k, (a, b) in enumerate(chart.chunks()):
@@ -279,6 +286,15 @@ def assemble(chart: TwoRotorChart, workdir: str | Path):
             for name in FIELDS:
                 flat[name][a:b] = data[name]
     ny, nx = chart.shape
+    return _dataset(chart, {k: v.reshape(ny, nx) for k, v in flat.items()})
+
+
+def _dataset(chart: TwoRotorChart, grid: dict[str, np.ndarray]):
+    """The Dataset of a chart from its per-point arrays of shape (ny, nx)."""
+    import xarray as xr
+
+    ny, nx = chart.shape
+    flat = {k: v.reshape(-1) for k, v in grid.items()}
     dims = ("y", "x")
     krein, plus, minus = boundary_margins(flat["A1"], flat["A2"])
     verdict_names = [v.name for v in ReciprocalVerdict]
