@@ -72,8 +72,10 @@ def chart_two_rotor(
 
     client = cluster = None
     try:
-        if scheduler and dask_local:
+        if scheduler is not None and dask_local is not None:
             raise InputError("--scheduler", "given with --dask-local", "one of the two")
+        if dask_local is not None and dask_local < 1:
+            raise InputError("--dask-local", f"got {dask_local}", "N >= 1 workers")
         ax, ay = Axis.parse(x, "--x"), Axis.parse(y, "--y")
         given = {
             "latitude": (latitude, "--latitude"),
@@ -90,7 +92,7 @@ def chart_two_rotor(
             if name not in (ax.name, ay.name)
         }
         chart = TwoRotorChart(ax, ay, fixed, form=form, rtol=rtol, chunk_size=chunk)
-        if dask_local:
+        if dask_local is not None:
             from distributed import Client, LocalCluster
 
             cluster = LocalCluster(n_workers=dask_local, threads_per_worker=1)

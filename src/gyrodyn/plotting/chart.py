@@ -50,13 +50,15 @@ def plot_stability_chart(ds, *, mark: tuple[float, float] | None = None, title: 
     norm = BoundaryNorm(np.arange(-1.5, len(names) - 0.5), cmap.N)
     x, y = ds["x"].values, ds["y"].values
     fig, ax = plt.subplots(figsize=(7.5, 5.5), constrained_layout=True)
-    ax.pcolormesh(x, y, ds["verdict"].values, cmap=cmap, norm=norm, shading="nearest")
+    # a NetCDF reader may have turned the missing value (-1, failed) into NaN
+    verdict = np.nan_to_num(np.asarray(ds["verdict"].values, dtype=float), nan=-1.0)
+    ax.pcolormesh(x, y, verdict, cmap=cmap, norm=norm, shading="nearest")
     styles = {"margin_krein": "-", "margin_plus_one": "--", "margin_minus_one": ":"}
     for var, ls in styles.items():
         values = np.ma.masked_invalid(ds[var].values)
         if values.count() and values.min() < 0 < values.max():
             ax.contour(x, y, values, levels=[0.0], colors="k", linewidths=0.8, linestyles=ls)
-    present = set(np.unique(ds["verdict"].values).tolist())
+    present = set(np.unique(verdict).astype(int).tolist())
     handles = [
         Patch(color=VERDICT_COLOURS[n], label=_LABELS[n])
         for code, n in enumerate(names, start=-1)

@@ -77,11 +77,12 @@ class TrigPolynomialSystem:
         T = np.broadcast_to(np.asarray(period_s, dtype=float), batch).reshape(-1)
         if np.any(~(T > 0)) or np.any(~np.isfinite(T)):
             raise InputError("period", "not all periods are finite and > 0", "T > 0 s")
+        # writable C-contiguous copies: numba compiles one specialization per layout/flags
         return cls(
-            np.ascontiguousarray(np.broadcast_to(A0, (*batch, n, n)).reshape(-1, n, n)),
-            np.ascontiguousarray(np.broadcast_to(C, (*batch, K, n, n)).reshape(-1, K, n, n)),
-            np.ascontiguousarray(np.broadcast_to(S, (*batch, K, n, n)).reshape(-1, K, n, n)),
-            T,
+            np.array(np.broadcast_to(A0, (*batch, n, n)).reshape(-1, n, n), order="C"),
+            np.array(np.broadcast_to(C, (*batch, K, n, n)).reshape(-1, K, n, n), order="C"),
+            np.array(np.broadcast_to(S, (*batch, K, n, n)).reshape(-1, K, n, n), order="C"),
+            np.array(T, order="C"),
             batch,
             np.zeros(T.size),
         )
