@@ -155,3 +155,22 @@ def test_fourier_form_and_refusal():
         floquet_monodromy(LinearPeriodicSystem(slow, T, 2), rtol=1e-11, method="taylor")
     auto = floquet_monodromy(LinearPeriodicSystem(slow, T, 2), rtol=1e-11)
     assert np.max(np.abs(auto.matrix - scipy_monodromy(slow, T))) < 1e-8
+
+
+def test_half_period_symmetry_gives_the_same_monodromy():
+    """(4.5) on circulations started North and the Mathieu equation have a reversing symmetry
+    R A(-t) R = -A(t) (R a sign matrix): M = R X(T/2)^-1 R X(T/2) equals the full-period M;
+    a phase-shifted harmonic (cos and sin mixed, no such R) is integrated over the full period."""
+    from gyrodyn.stability.taylor import _reversing_symmetry
+
+    hl = koshlyakov_points(25)
+    trig = TrigPolynomialSystem.from_function(hl.matrix, hl.period_s, max_harmonics=2)
+    assert _reversing_symmetry(trig) is not None
+    half = monodromy_trig(trig, rtol=1e-12).matrix
+    full = monodromy_trig(trig, rtol=1e-12, use_symmetry=False).matrix
+    assert np.max(np.abs(half - full) / np.max(np.abs(full), axis=(-2, -1))[:, None, None]) < 1e-10
+    assert _reversing_symmetry(mathieu(2.0, 0.5)) is not None
+    shifted = TrigPolynomialSystem.from_coefficients(
+        trig.A0[0], trig.S[0] * 0.6, trig.S[0] * 0.8, trig.period_s[0]
+    )
+    assert _reversing_symmetry(shifted) is None

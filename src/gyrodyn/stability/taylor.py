@@ -155,9 +155,7 @@ def _product(nz, count, A, X, out):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
-def _one_point(
-    A0, C, S, nz0, nzC, nzS, cntC, cntS, T, tol, order, max_steps, M
-):  # pragma: no cover
+def _one_point(A0, C, S, nz0, nzC, nzS, cntC, cntS, T_end, T, tol, order, max_steps, M):  # pragma: no cover
     n = A0.shape[0]
     K = C.shape[0]
     p = order
@@ -172,7 +170,7 @@ def _one_point(
     t = 0.0
     err = 0.0
     steps = 0
-    while t < T:
+    while t < T_end:
         if steps >= max_steps:
             M[:, :] = X
             return _MAX_STEPS, err, steps
@@ -228,12 +226,12 @@ def _one_point(
                 nX = max(nX, abs(X[i, j2]))
                 n1 = max(n1, abs(Xc[p - 1, i, j2]))
                 n2 = max(n2, abs(Xc[p, i, j2]))
-        h = T - t
+        h = T_end - t
         if n1 > 0.0:
             h = min(h, 0.7 * (tol * nX / n1) ** (1.0 / (p - 1)))
         if n2 > 0.0:
             h = min(h, 0.7 * (tol * nX / n2) ** (1.0 / p))
-        if not (h > 1e-14 * T) and T - t > 1e-14 * T:
+        if not (h > 1e-14 * T) and T_end - t > 1e-14 * T:
             M[:, :] = X
             return _UNDERFLOW, err, steps
         err += (n1 * h ** (p - 1) + n2 * h**p) / nX
@@ -243,15 +241,15 @@ def _one_point(
                 for m in range(p - 1, -1, -1):
                     y = y * h + Xc[m, i, j2]
                 X[i, j2] = y
-        t = t + h if T - t > h else T
+        t = t + h if T_end - t > h else T_end
         steps += 1
     M[:, :] = X
     return _OK, err, steps
 
 
 @numba.njit(parallel=True, cache=True)
-def _kernel(A0, C, S, nz0, nzC, nzS, cntC, cntS, T, tol, order, max_steps, M, status, err,
-            steps):  # pragma: no cover  # fmt: skip
+def _kernel(A0, C, S, nz0, nzC, nzS, cntC, cntS, rsign, half, T, tol, order, max_steps, M,
+            status, err, steps):  # pragma: no cover  # fmt: skip
     for q in numba.prange(A0.shape[0]):
         finite = np.isfinite(T[q]) and np.all(np.isfinite(A0[q]))
         finite = finite and np.all(np.isfinite(C[q])) and np.all(np.isfinite(S[q]))
@@ -260,8 +258,21 @@ def _kernel(A0, C, S, nz0, nzC, nzS, cntC, cntS, T, tol, order, max_steps, M, st
             err[q] = np.inf
             M[q, :, :] = np.nan
             continue
-        s, e, k = _one_point(A0[q], C[q], S[q], nz0, nzC, nzS, cntC, cntS, T[q], tol, order,
-                             max_steps, M[q])  # fmt: skip
+        T_end = 0.5 * T[q] if half else T[q]
+        s, e, k = _one_point(A0[q], C[q], S[q], nz0, nzC, nzS, cntC, cntS, T_end, T[q], tol,
+                             order, max_steps, M[q])  # fmt: skip
+        if half and s == _OK:
+            # reversing symmetry R A(-t) R = -A(t): M = R X(T/2)^-1 R X(T/2)
+            Xh = M[q].copy()
+            Xi = np.linalg.inv(Xh)
+            n = Xh.shape[0]
+            for i in range(n):
+                for j in range(n):
+                    a = 0.0
+                    for l2 in range(n):
+                        a += rsign[i] * Xi[i, l2] * rsign[l2] * Xh[l2, j]
+                    M[q, i, j] = a
+            e = 2.0 * e
         status[q] = s
         err[q] = e
         steps[q] = k
@@ -285,8 +296,32 @@ def _patterns(M: NDArray) -> tuple[NDArray, NDArray]:
     return out, count
 
 
+def _reversing_symmetry(system: TrigPolynomialSystem) -> NDArray | None:
+    """A sign matrix R = diag(r) with R A(-t) R = -A(t) for every point, if there is one.
+
+    Under t -> -t the cosine terms are even and the sine terms odd, so the condition is
+    ``R A0 R = -A0``, ``R Ck R = -Ck``, ``R Sk R = Sk`` (checked on the exact zero patterns).
+    """
+    n = system.dimension
+    for bits in range(2 ** (n - 1)):
+        r = np.array([1.0] + [(-1.0) ** ((bits >> i) & 1) for i in range(n - 1)])
+        RR = r[:, None] * r[None, :]
+        if (
+            np.array_equal(RR * system.A0, -system.A0)
+            and np.array_equal(RR * system.C, -system.C)
+            and np.array_equal(RR * system.S, system.S)
+        ):
+            return r
+    return None
+
+
 def monodromy_trig(
-    system: TrigPolynomialSystem, *, rtol: float = 1e-10, order: int = 20, max_steps: int = 10_000
+    system: TrigPolynomialSystem,
+    *,
+    rtol: float = 1e-10,
+    order: int = 20,
+    max_steps: int = 10_000,
+    use_symmetry: bool = True,
 ) -> MonodromyResult:
     """Monodromy matrices of a trigonometric-polynomial system, point by point (compiled).
 
@@ -296,6 +331,10 @@ def monodromy_trig(
         Target relative accuracy of each step's truncation (the estimate sums them).
     order : int
         Taylor order p (20 suits rtol 1e-10..1e-14 on these systems).
+    use_symmetry : bool
+        Where a reversing symmetry ``R A(-t) R = -A(t)`` exists (R a sign matrix; e.g. (4.5)
+        on circulations started North, the Mathieu equation), integrate over half the
+        period only: ``M = R X(T/2)^-1 R X(T/2)``.
 
     Returns
     -------
@@ -314,8 +353,11 @@ def monodromy_trig(
     steps = np.zeros(P, dtype=np.int64)
     nzC, cntC = _patterns(system.C)
     nzS, cntS = _patterns(system.S)
+    rsign = _reversing_symmetry(system) if use_symmetry else None
+    half = rsign is not None
     _kernel(system.A0, system.C, system.S, _pattern(system.A0), nzC, nzS, cntC, cntS,
-            system.period_s, float(rtol), int(order), int(max_steps), M, status, err, steps)  # fmt: skip
+            np.ones(n) if rsign is None else rsign, half, system.period_s, float(rtol),
+            int(order), int(max_steps), M, status, err, steps)  # fmt: skip
     err = err + system.truncation * system.period_s
     trace = np.trace(system.A0, axis1=-2, axis2=-1) * system.period_s
     with np.errstate(invalid="ignore", over="ignore"):
