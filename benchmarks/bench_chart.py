@@ -1,6 +1,7 @@
 """Throughput table for the reference chart: Taylor fast path, batched RK, solve_ivp loop.
 
     python benchmarks/bench_chart.py [--points N] [--loop-points K] [--rk-points M] [--rtol R]
+                                     [--chunk C]
 
 The reference chart (issue 5): Koshlyakov's simplified circulation system (4.5) at 80 deg over
 k = mu/mu0 in [0, 3] (mu0: 30 kn) and T in [60 s, 1200 s], uniformly random points. All three
@@ -75,17 +76,27 @@ def main() -> None:
     ap.add_argument("--loop-points", type=int, default=100)
     ap.add_argument("--rk-points", type=int, default=4000)
     ap.add_argument("--rtol", type=float, default=1e-10)
+    ap.add_argument("--chunk", type=int, default=65536)
     args = ap.parse_args()
     hl = workload(args.points)
 
     warm = subset(hl, 8)  # compile (cached on disk after the first run) outside the timing
     monodromy_trig(TrigPolynomialSystem.from_function(warm.matrix, warm.period_s, max_harmonics=8))
 
+    # in chunks, as the chart driver runs it: memory is bounded by the chunk, not the chart
     t0 = time.perf_counter()
-    trig = TrigPolynomialSystem.from_function(hl.matrix, hl.period_s, max_harmonics=8)
-    res = monodromy_trig(trig, rtol=args.rtol)
+    first = None
+    for a in range(0, args.points, args.chunk):
+        part = HighLatitudeCompass(
+            hl.latitude_rad, hl.earth_rate_rad_s, hl.nu2, hl.p2,
+            hl.mu[a : a + args.chunk], hl.omega_rad_s[a : a + args.chunk],
+        )  # fmt: skip
+        trig = TrigPolynomialSystem.from_function(part.matrix, part.period_s, max_harmonics=8)
+        res = monodromy_trig(trig, rtol=args.rtol)
+        assert np.all(res.ok)
+        first = res if first is None else first
     t_taylor = time.perf_counter() - t0
-    assert np.all(res.ok)
+    res = first
 
     rk = subset(hl, args.rk_points)
     t0 = time.perf_counter()

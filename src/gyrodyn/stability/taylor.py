@@ -29,6 +29,8 @@ from gyrodyn.stability.floquet import MonodromyResult, MonodromyStatus
 
 __all__ = ["TrigPolynomialSystem", "monodromy_trig"]
 
+#: Step safety factor on the Jorba-Zou step (chosen by bench_chart: A1, A2 errors ~1e-3 rtol).
+SAFETY = 0.85
 _OK = MonodromyStatus.OK.code
 _NONFINITE = MonodromyStatus.NONFINITE.code
 _MAX_STEPS = MonodromyStatus.MAX_STEPS.code
@@ -155,7 +157,9 @@ def _product(nz, count, A, X, out):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
-def _one_point(A0, C, S, nz0, nzC, nzS, cntC, cntS, T_end, T, tol, order, max_steps, M):  # pragma: no cover
+def _one_point(
+    A0, C, S, nz0, nzC, nzS, cntC, cntS, T_end, T, tol, order, max_steps, M
+):  # pragma: no cover
     n = A0.shape[0]
     K = C.shape[0]
     p = order
@@ -228,9 +232,9 @@ def _one_point(A0, C, S, nz0, nzC, nzS, cntC, cntS, T_end, T, tol, order, max_st
                 n2 = max(n2, abs(Xc[p, i, j2]))
         h = T_end - t
         if n1 > 0.0:
-            h = min(h, 0.7 * (tol * nX / n1) ** (1.0 / (p - 1)))
+            h = min(h, SAFETY * (tol * nX / n1) ** (1.0 / (p - 1)))
         if n2 > 0.0:
-            h = min(h, 0.7 * (tol * nX / n2) ** (1.0 / p))
+            h = min(h, SAFETY * (tol * nX / n2) ** (1.0 / p))
         if not (h > 1e-14 * T) and T_end - t > 1e-14 * T:
             M[:, :] = X
             return _UNDERFLOW, err, steps
