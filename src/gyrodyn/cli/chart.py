@@ -11,14 +11,10 @@ import typer
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
+from gyrodyn.cli.common import fail
 from gyrodyn.errors import InputError
 
 chart_app = typer.Typer(help="Stability charts over parameter planes.", no_args_is_help=True)
-
-
-def _fail(exc: InputError) -> None:
-    Console(stderr=True, soft_wrap=True).print(f"[red]error:[/] {exc}", highlight=False)
-    raise typer.Exit(code=2)
 
 
 @chart_app.command("two-rotor")
@@ -124,7 +120,7 @@ def chart_two_rotor(
                     progress=lambda d, n: bar.update(task, completed=d),
                 )  # fmt: skip
     except InputError as exc:
-        _fail(exc)
+        fail(exc)
     finally:
         if client is not None:
             client.close()

@@ -11,14 +11,10 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
+from gyrodyn.cli.common import fail
 from gyrodyn.errors import InputError
 
 drift_app = typer.Typer(help="Drift of gyroscopes (Kuzmina 1985).", no_args_is_help=True)
-
-
-def _fail(exc: InputError) -> None:
-    Console(stderr=True, soft_wrap=True).print(f"[red]error:[/] {exc}", highlight=False)
-    raise typer.Exit(code=2)
 
 
 def _rate(text: str, name: str) -> float:
@@ -82,7 +78,7 @@ def drift_gimbal(
             warnings.simplefilter("ignore")  # quadrature cross-checks report their own accuracy
             result = analyze_gimbal_drift(gyro, b0, ad0, bd0, pieces=pieces)
     except InputError as exc:
-        _fail(exc)
+        fail(exc)
     out = result.to_dict()
     if as_json:
         typer.echo(json.dumps(out, indent=2, allow_nan=False))

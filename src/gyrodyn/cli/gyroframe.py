@@ -11,15 +11,11 @@ import typer
 from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
+from gyrodyn.cli.common import fail
 from gyrodyn.errors import InputError
 
 derive_app = typer.Typer(help="Print derived equations (SymPy).", no_args_is_help=True)
 simulate_app = typer.Typer(help="Integrate a model along a voyage.", no_args_is_help=True)
-
-
-def _fail(exc: InputError) -> None:
-    Console(stderr=True, soft_wrap=True).print(f"[red]error:[/] {exc}", highlight=False)
-    raise typer.Exit(code=2)
 
 
 @derive_app.command("gyroframe")
@@ -44,7 +40,7 @@ def derive_gyroframe(
     )
 
     if spring not in ("general", "design"):
-        _fail(InputError("--spring", f"got {spring!r}", "general or design"))
+        fail(InputError("--spring", f"got {spring!r}", "general or design"))
     if python:
         typer.echo(generated_source(), nl=False)
         return
@@ -173,7 +169,7 @@ def simulate_gyroframe_cmd(
                 atol=rtol * 1e-3,
             )  # fmt: skip
     except InputError as exc:
-        _fail(exc)
+        fail(exc)
 
     import matplotlib
 

@@ -17,6 +17,7 @@ from rich.console import Console
 from rich.markup import escape
 
 from gyrodyn.cli.chart import chart_app
+from gyrodyn.cli.common import fail
 from gyrodyn.cli.gimbal import drift_app
 from gyrodyn.cli.gyroframe import derive_app, simulate_app
 from gyrodyn.errors import GyrodynWarning, InputError
@@ -38,11 +39,6 @@ app.add_typer(drift_app, name="drift")
 app.add_typer(chart_app, name="chart")
 
 JsonFlag = Annotated[bool, typer.Option("--json", help="Print one JSON object instead of a table.")]
-
-
-def _fail(exc: InputError) -> None:
-    Console(stderr=True, soft_wrap=True).print(f"[red]error:[/] {exc}", highlight=False)
-    raise typer.Exit(code=2)
 
 
 def _emit(obj: dict, as_json: bool, table_fn) -> None:
@@ -69,7 +65,7 @@ def reproduce(
     names = list(PAPERS) if paper == "all" else [paper]
     unknown = [n for n in names if n not in PAPERS]
     if unknown:
-        _fail(InputError("PAPER", f"unknown paper {unknown[0]!r}", "all, " + ", ".join(PAPERS)))
+        fail(InputError("PAPER", f"unknown paper {unknown[0]!r}", "all, " + ", ".join(PAPERS)))
     results = {n: PAPERS[n]() for n in names}
     payload = results[names[0]] if len(names) == 1 else {"papers": results}
     if out is not None:
@@ -150,7 +146,7 @@ def floquet_two_rotor(
                 compass, lat, v, T, form=form, initial_course_rad=c0, rtol=rtol
             )
     except InputError as exc:
-        _fail(exc)
+        fail(exc)
     for w in {str(w.message) for w in caught}:
         Console(stderr=True, soft_wrap=True).print(f"[yellow]warning:[/] {w}", highlight=False)
     _emit(result.to_dict(), as_json, floquet_table)

@@ -1,0 +1,16 @@
+"""What every command shares: bad input is one line on stderr and exit code 2."""
+
+from __future__ import annotations
+
+import typer
+from rich.console import Console
+
+from gyrodyn.errors import InputError
+
+__all__ = ["fail"]
+
+
+def fail(exc: InputError) -> None:
+    """Print ``exc`` as one line on stderr and exit with code 2 (no traceback)."""
+    Console(stderr=True, soft_wrap=True).print(f"[red]error:[/] {exc}", highlight=False)
+    raise typer.Exit(code=2)
