@@ -462,6 +462,7 @@ def test_dataset_layout_and_attributes(tongue):
         "margin_krein",
         "margin_plus_one",
         "margin_minus_one",
+        "boundary_distance",
     }
     for name in ds.data_vars:
         assert ds[name].dims == ("y", "x"), name

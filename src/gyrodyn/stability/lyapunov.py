@@ -29,6 +29,7 @@ from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
     "ReciprocalVerdict",
+    "boundary_distance",
     "boundary_margins",
     "characteristic_coefficients",
     "classify_reciprocal",
@@ -118,6 +119,46 @@ def boundary_margins(A1: ArrayLike, A2: ArrayLike) -> tuple[NDArray, NDArray, ND
     """
     A1, A2 = np.asarray(A1), np.asarray(A2)
     return A1**2 - 4 * (A2 - 2), A2 + 2 + 2 * A1, A2 + 2 - 2 * A1
+
+
+def _segment_distance(px, py, ax, ay, bx, by):
+    dx, dy = bx - ax, by - ay
+    t = np.clip(((px - ax) * dx + (py - ay) * dy) / (dx * dx + dy * dy), 0.0, 1.0)
+    return np.hypot(px - (ax + t * dx), py - (ay + t * dy))
+
+
+def boundary_distance(A1: ArrayLike, A2: ArrayLike) -> NDArray:
+    """Euclidean distance in the (A1, A2) plane to the boundary of (3.8); > 0 inside.
+
+    The region is the curvilinear triangle with corners (0, -2), (-4, 6), (4, 6): the segments
+    ``A2 = 2|A1| - 2`` (a multiplier through rho = +-1) and the parabola arc
+    ``A2 = A1^2/4 + 2``, |A1| <= 4 (Krein collisions). The nearest point of the arc solves
+    ``x^3 + (16 - 4 A2) x - 8 A1 = 0`` (roots of the batched companion matrices), clipped to
+    the arc; the segments are projected onto directly.
+    """
+    a = np.asarray(A1, dtype=float)
+    b = np.asarray(A2, dtype=float)
+    a, b = np.broadcast_arrays(a, b)
+    flat_a, flat_b = a.ravel(), b.ravel()
+    d_lines = np.minimum(
+        _segment_distance(flat_a, flat_b, 0.0, -2.0, 4.0, 6.0),
+        _segment_distance(flat_a, flat_b, 0.0, -2.0, -4.0, 6.0),
+    )
+    finite = np.isfinite(flat_a) & np.isfinite(flat_b)
+    comp = np.zeros((flat_a.size, 3, 3))
+    comp[:, 1, 0] = comp[:, 2, 1] = 1.0
+    comp[:, 0, 1] = -np.where(finite, 16 - 4 * flat_b, 0.0)
+    comp[:, 0, 2] = np.where(finite, 8 * flat_a, 0.0)
+    roots = np.linalg.eigvals(comp)  # x^3 + p x + q: companion of [1, 0, p, q]
+    candidates = np.concatenate(
+        [np.clip(roots.real, -4.0, 4.0), np.full((flat_a.size, 2), [-4.0, 4.0])], axis=1
+    )
+    d_arc = np.min(
+        np.hypot(candidates - flat_a[:, None], candidates**2 / 4 + 2 - flat_b[:, None]), axis=1
+    )
+    d = np.minimum(d_lines, d_arc)
+    d = np.where(lyapunov_region(flat_a, flat_b), d, -d)
+    return np.where(finite, d, np.nan).reshape(a.shape)
 
 
 def classify_reciprocal(A1: ArrayLike, A2: ArrayLike, tolerance: ArrayLike = 0.0) -> NDArray:

@@ -11,6 +11,7 @@ from gyrodyn.errors import InputError
 from gyrodyn.stability.floquet import LinearPeriodicSystem, MonodromyResult, monodromy, propagate
 from gyrodyn.stability.lyapunov import (
     ReciprocalVerdict,
+    boundary_distance,
     classify_reciprocal,
     reciprocal_invariants,
     reciprocity_residual,
@@ -82,6 +83,23 @@ class FloquetSolution:
     growth_rate: NDArray
     reciprocity_residual: NDArray
     symplecticity_residual: NDArray
+
+    @property
+    def log_multipliers(self) -> NDArray:
+        """``log rho = log|rho| + i arg rho`` (complex, shape (..., 4))."""
+        with np.errstate(divide="ignore"):
+            return np.log(np.abs(self.multipliers)) + 1j * np.angle(self.multipliers)
+
+    @property
+    def characteristic_exponents(self) -> NDArray:
+        """Floquet exponents ``log(rho) / T`` (1/s; imaginary parts modulo 2 pi / T)."""
+        T = np.asarray(self.system.period_s, dtype=float)[..., None]
+        return self.log_multipliers / T
+
+    @property
+    def boundary_distance(self) -> NDArray:
+        """Signed distance of (A1, A2) to the boundary of (3.8), > 0 inside."""
+        return boundary_distance(self.A1, self.A2)
 
     @property
     def stable(self) -> NDArray:

@@ -30,7 +30,7 @@ from gyrodyn.models.two_rotor_gyrocompass import (
 )
 from gyrodyn.scenarios.ship import Maneuver
 from gyrodyn.stability.floquet import MonodromyStatus
-from gyrodyn.stability.lyapunov import ReciprocalVerdict, boundary_margins
+from gyrodyn.stability.lyapunov import ReciprocalVerdict, boundary_distance, boundary_margins
 from gyrodyn.stability.solve import solve_floquet
 from gyrodyn.sweep.grid import PARAMETERS, Axis
 
@@ -297,6 +297,7 @@ def _dataset(chart: TwoRotorChart, grid: dict[str, np.ndarray]):
     flat = {k: v.reshape(-1) for k, v in grid.items()}
     dims = ("y", "x")
     krein, plus, minus = boundary_margins(flat["A1"], flat["A2"])
+    distance = boundary_distance(flat["A1"], flat["A2"])
     verdict_names = [v.name for v in ReciprocalVerdict]
     data_vars = {
         "A1": (dims, flat["A1"].reshape(ny, nx), {"long_name": "Lyapunov's A1 (3.9)"}),
@@ -318,6 +319,7 @@ def _dataset(chart: TwoRotorChart, grid: dict[str, np.ndarray]):
         "margin_krein": (dims, krein.reshape(ny, nx), {"long_name": "A1^2 - 4(A2 - 2): Krein-collision boundary"}),
         "margin_plus_one": (dims, plus.reshape(ny, nx), {"long_name": "A2 + 2 + 2 A1: rho = +1 boundary"}),
         "margin_minus_one": (dims, minus.reshape(ny, nx), {"long_name": "A2 + 2 - 2 A1: rho = -1 boundary"}),
+        "boundary_distance": (dims, distance.reshape(ny, nx), {"long_name": "signed distance in (A1, A2) to the boundary of (3.8), > 0 inside"}),
     }  # fmt: skip
     coords = {
         "x": ("x", chart.x.display, {"units": chart.x.parameter.display_unit,
