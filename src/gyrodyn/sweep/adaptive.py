@@ -80,8 +80,9 @@ def run_adaptive(chart: TwoRotorChart, *, levels: int = 4, band: float = 0.5):
     filled = np.full((ny, nx), -2, dtype=np.int8)
     while cells:
         split = [c for c in cells if s > 1 and needs_split(*c, s)]
+        split_set = set(split)
         for y0, x0 in cells:
-            if (y0, x0) not in set(split):
+            if (y0, x0) not in split_set:
                 verdict = int(value("verdict", y0, x0))
                 filled[y0 : y0 + s + 1, x0 : x0 + s + 1] = np.where(
                     done[y0 : y0 + s + 1, x0 : x0 + s + 1],
