@@ -174,3 +174,21 @@ def test_half_period_symmetry_gives_the_same_monodromy():
         trig.A0[0], trig.S[0] * 0.6, trig.S[0] * 0.8, trig.period_s[0]
     )
     assert _reversing_symmetry(shifted) is None
+
+
+def test_aliased_harmonics_are_not_taken_for_resolved():
+    """A pure 20th harmonic sampled on the 8-harmonic grid folds onto a low harmonic; the
+    off-grid probes see the mismatch and 'auto' falls back to the RK engine (same answer)."""
+
+    def high(t):
+        t = np.asarray(t, dtype=float)
+        A = np.zeros((*t.shape, 2, 2))
+        A[..., 0, 1] = 1.0
+        A[..., 1, 0] = -1.0 - 0.3 * np.cos(20 * t)
+        return A
+
+    T = 2 * np.pi
+    trig = TrigPolynomialSystem.from_function(high, T, max_harmonics=8)
+    assert trig.truncation.max() > 0.1
+    auto = floquet_monodromy(LinearPeriodicSystem(high, T, 2), rtol=1e-11)
+    assert np.max(np.abs(auto.matrix - scipy_monodromy(high, T))) < 1e-8

@@ -120,7 +120,14 @@ class TrigPolynomialSystem:
         out = cls.from_coefficients(
             A0, C[..., : max(keep, 1), :, :], S[..., : max(keep, 1), :, :], T
         )
-        trunc = np.broadcast_to(tail, out.batch_shape).reshape(-1)
+        trunc = np.array(np.broadcast_to(tail, out.batch_shape).reshape(-1))
+        fitted = cls(out.A0, out.C, out.S, out.period_s, out.batch_shape, trunc)
+        # off-grid probes catch what the grid aliases (a harmonic above N/2 folds onto a low one)
+        for frac in (0.1234567, 0.5678901, 0.9012345):
+            t = T * frac
+            miss = np.abs(np.asarray(A(t), dtype=float) - fitted.matrix(t))
+            miss = np.broadcast_to(np.max(miss, axis=(-2, -1)), out.batch_shape).reshape(-1)
+            trunc = np.maximum(trunc, miss)
         return cls(out.A0, out.C, out.S, out.period_s, out.batch_shape, trunc)
 
     @property
