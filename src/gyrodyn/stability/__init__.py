@@ -14,6 +14,7 @@ from gyrodyn.stability.floquet import (
 from gyrodyn.stability.linear import biquadratic_expm, biquadratic_roots, biquadratic_stable
 from gyrodyn.stability.lyapunov import (
     ReciprocalVerdict,
+    boundary_distance,
     boundary_margins,
     characteristic_coefficients,
     classify_reciprocal,
@@ -24,24 +25,38 @@ from gyrodyn.stability.lyapunov import (
     symplecticity_residual,
     verdicts,
 )
-from gyrodyn.stability.solve import FloquetSolution, max_amplification, solve_floquet
+from gyrodyn.stability.solve import (
+    FloquetSolution,
+    floquet_monodromy,
+    max_amplification,
+    solve_floquet,
+)
+from gyrodyn.stability.taylor import TrigPolynomialSystem, monodromy_trig
+from gyrodyn.stability.verdict import FloquetVerdict, floquet_verdict, krein_signatures
 
 __all__ = [
     "FloquetSolution",
+    "FloquetVerdict",
     "LinearPeriodicSystem",
     "MonodromyResult",
     "MonodromyStatus",
     "Propagation",
     "ReciprocalVerdict",
+    "TrigPolynomialSystem",
     "biquadratic_expm",
     "biquadratic_roots",
     "biquadratic_stable",
+    "boundary_distance",
     "boundary_margins",
     "characteristic_coefficients",
     "classify_reciprocal",
+    "floquet_monodromy",
+    "floquet_verdict",
+    "krein_signatures",
     "lyapunov_region",
     "max_amplification",
     "monodromy",
+    "monodromy_trig",
     "propagate",
     "reciprocal_invariants",
     "reciprocal_multipliers",
