@@ -4,6 +4,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
@@ -130,3 +131,19 @@ def test_console_script_help_everywhere():
             check=False,
         )
         assert out.returncode == 0 and "Usage" in out.stdout
+
+
+def test_floquet_two_rotor_reports_distance_and_exponents():
+    """Issue 5's results: the signed distance of (A1, A2) to the boundary of (3.8), and the
+    Floquet exponents (neutral at the paper's stable point: real parts ~ 0)."""
+    from gyrodyn.stability.lyapunov import boundary_distance
+
+    res = runner.invoke(app, ["floquet", "two-rotor", "--json"])
+    assert res.exit_code == 0, res.output
+    data = json.loads(res.stdout)
+    assert data["boundary_distance"] == pytest.approx(
+        float(boundary_distance(data["A1"], data["A2"])), rel=1e-12
+    )
+    assert data["boundary_distance"] > 0 and data["stable"] is True
+    exps = np.array(data["characteristic_exponents"])
+    assert exps.shape == (4, 2) and np.max(np.abs(exps[:, 0])) < 1e-9

@@ -50,9 +50,10 @@ def true_nutation_period(
 ) -> tuple[float, float]:
     """``(period_s, alpha advance over it)`` from a Poincare section of (2.1).
 
-    The section is beta' = 0 crossed in the direction of the initial motion's first such
-    crossing after the start's phase repeats: with beta'0 = 0 the start itself lies on it, and
-    the period is the second crossing. Integrated with DOP853 at rtol 1e-13.
+    The section passes through the start: beta = beta0 crossed in the direction of beta'0, or,
+    when the start is a turning point (beta'0 = 0), beta' = 0 crossed in the direction of
+    beta''0. The first return in that direction (after a quarter of T, to skip the start) is
+    one period. Integrated with DOP853 at rtol 1e-13.
     """
     T = gyro.nutation_period_s(beta0_rad)
     y0 = np.array([0.0, beta0_rad, alpha_rate0, beta_rate0])

@@ -73,6 +73,10 @@ class TwoRotorFloquet:
             "multiplier_moduli": [float(abs(r)) for r in sol.multipliers],
             "A1": float(sol.A1),
             "A2": float(sol.A2),
+            "boundary_distance": float(sol.boundary_distance),
+            "characteristic_exponents": [
+                [float(z.real), float(z.imag)] for z in sol.characteristic_exponents
+            ],
             "stable": bool(sol.stable),
             "verdict": sol.verdicts().item().name,
             "verdict_message": sol.verdicts().item().value,
