@@ -29,7 +29,7 @@ def _load(path) -> xr.Dataset:
 
 
 def _assert_same_data(a: xr.Dataset, b: xr.Dataset) -> None:
-    assert set(a.data_vars) == set(b.data_vars) and len(a.data_vars) == 12
+    assert set(a.data_vars) == set(b.data_vars) and len(a.data_vars) == 13
     for name in a.data_vars:
         assert np.array_equal(a[name].values, b[name].values, equal_nan=True), name
     np.testing.assert_array_equal(a["x"].values, b["x"].values)

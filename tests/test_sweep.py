@@ -464,6 +464,7 @@ def test_dataset_layout_and_attributes(tongue):
         "margin_minus_one",
         "boundary_distance",
     }
+    assert "general_verdict" in FIELDS
     for name in ds.data_vars:
         assert ds[name].dims == ("y", "x"), name
         assert ds[name].dtype == FIELDS.get(name, np.float64), name

@@ -53,3 +53,24 @@ def test_mathieu_chart_batch():
     got = floquet_verdict(res.matrix, tol=1e-8, symplectic_form=J2).tolist()
     assert got == [V.NEUTRAL_SIMPLE.code, V.UNSTABLE.code, V.NEUTRAL_SIMPLE.code,
                    V.UNSTABLE.code]  # fmt: skip
+
+
+def test_chart_verdicts_agree(tmp_path):
+    """On a chart of the two-rotor compass (4x4, Hamiltonian), the general verdict agrees with
+    Lyapunov's reciprocal criterion (3.8) wherever that one is decided: STABLE <-> neutral,
+    any UNSTABLE_* <-> UNSTABLE (two independent routes: invariants vs eigenvalues)."""
+    from gyrodyn.stability.lyapunov import ReciprocalVerdict as R
+    from gyrodyn.sweep import Axis, TwoRotorChart, run_chart
+
+    chart = TwoRotorChart(
+        Axis.parse("speed=0kn:90kn:16"), Axis.parse("circulation-period=8min:28min:16", "--y")
+    )
+    ds = run_chart(chart, tmp_path / "parts")
+    rec, gen = ds["verdict"].values, ds["general_verdict"].values
+    neutral = {V.NEUTRAL_SIMPLE.code, V.NEUTRAL_KREIN_DEFINITE.code}
+    stable = rec == R.STABLE.code
+    unstable = np.isin(rec, [R.UNSTABLE_REAL_POSITIVE.code, R.UNSTABLE_REAL_NEGATIVE.code,
+                             R.UNSTABLE_COMPLEX.code])  # fmt: skip
+    assert stable.any() and unstable.any()
+    assert np.all(np.isin(gen[stable], list(neutral)))
+    assert np.all(gen[unstable] == V.UNSTABLE.code)

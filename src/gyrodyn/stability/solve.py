@@ -19,6 +19,7 @@ from gyrodyn.stability.lyapunov import (
     verdicts,
 )
 from gyrodyn.stability.taylor import TrigPolynomialSystem, monodromy_trig
+from gyrodyn.stability.verdict import floquet_verdict
 
 __all__ = ["FloquetSolution", "floquet_monodromy", "max_amplification", "solve_floquet"]
 
@@ -95,6 +96,16 @@ class FloquetSolution:
         """Floquet exponents ``log(rho) / T`` (1/s; imaginary parts modulo 2 pi / T)."""
         T = np.asarray(self.system.period_s, dtype=float)[..., None]
         return self.log_multipliers / T
+
+    @property
+    def general_verdict(self) -> NDArray:
+        """:class:`~gyrodyn.stability.verdict.FloquetVerdict` codes from the multipliers and,
+        for Hamiltonian systems, their Krein signatures; the multipliers' uncertainty is taken
+        as 100 times the integration error estimate (at least 1e-9)."""
+        tol = np.maximum(100 * np.asarray(self.monodromy.error_estimate, dtype=float), 1e-9)
+        return floquet_verdict(
+            self.monodromy.matrix, tol=tol, symplectic_form=self.system.symplectic_form
+        )
 
     @property
     def boundary_distance(self) -> NDArray:

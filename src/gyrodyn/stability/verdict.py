@@ -50,8 +50,9 @@ def krein_signatures(M: ArrayLike, J: ArrayLike, tol: float = 1e-8) -> tuple[NDA
     """
     rho, V = np.linalg.eig(np.asarray(M, dtype=float))
     J = np.asarray(J, dtype=float)
-    q = np.einsum("...ik,ij,...jk->...k", np.conj(V), J, V) * 1j
+    q = np.einsum("...ik,...ij,...jk->...k", np.conj(V), J, V) * 1j  # J may be batched
     norm2 = np.sum(np.abs(V) ** 2, axis=-2)
+    tol = np.asarray(tol, dtype=float)[..., None]
     on = np.abs(np.abs(rho) - 1) <= tol
     sig = np.where(on & (np.abs(q.real) > tol * norm2), np.sign(q.real), 0.0)
     return rho, sig
@@ -65,11 +66,11 @@ def floquet_verdict(
     Parameters
     ----------
     M : array_like, shape (..., n, n)
-    tol : float
+    tol : float or array_like (broadcast to the batch)
         Uncertainty of the multipliers (from the integration error): ``|rho| - 1`` within
         ``tol`` counts as on the circle, and multipliers closer than ``sqrt(tol)`` (a double
         multiplier splits like the square root of a perturbation) as coincident.
-    symplectic_form : array_like, shape (n, n), optional
+    symplectic_form : array_like, shape (n, n) or (..., n, n), optional
         J with ``M^T J M = J`` (Hamiltonian systems), for the Krein signatures.
     """
     M = np.asarray(M, dtype=float)
@@ -81,8 +82,9 @@ def floquet_verdict(
         rho, sig = np.linalg.eigvals(Mf), None
     mod = np.abs(rho)
     n = rho.shape[-1]
-    on = np.abs(mod - 1) <= tol
-    pair = np.abs(rho[..., :, None] - rho[..., None, :]) <= np.sqrt(tol)
+    tol = np.broadcast_to(np.asarray(tol, dtype=float), mod.shape[:-1])
+    on = np.abs(mod - 1) <= tol[..., None]
+    pair = np.abs(rho[..., :, None] - rho[..., None, :]) <= np.sqrt(tol)[..., None, None]
     pair &= on[..., :, None] & on[..., None, :] & ~np.eye(n, dtype=bool)
     multiple = np.any(pair, axis=(-2, -1))
     if sig is not None:

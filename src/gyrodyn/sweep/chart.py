@@ -32,6 +32,7 @@ from gyrodyn.scenarios.ship import Maneuver
 from gyrodyn.stability.floquet import MonodromyStatus
 from gyrodyn.stability.lyapunov import ReciprocalVerdict, boundary_distance, boundary_margins
 from gyrodyn.stability.solve import solve_floquet
+from gyrodyn.stability.verdict import FloquetVerdict
 from gyrodyn.sweep.grid import PARAMETERS, Axis
 
 __all__ = ["DEFAULTS", "TwoRotorChart", "evaluate_chunk", "evaluate_points", "run_chart"]
@@ -55,6 +56,7 @@ FIELDS = {
     "log_max_abs_rho": np.float64,
     "growth_rate": np.float64,
     "verdict": np.int8,
+    "general_verdict": np.int8,
     "status": np.int8,
     "error_estimate": np.float64,
 }
@@ -196,6 +198,7 @@ def evaluate_points(chart: TwoRotorChart, flat_index: np.ndarray) -> dict[str, n
         "log_max_abs_rho": np.where(ok, np.log(np.maximum(rho, 1e-300)), np.nan),
         "growth_rate": np.where(ok, sol.growth_rate, np.nan),
         "verdict": np.where(ok, sol.verdict, -1),
+        "general_verdict": np.where(ok, sol.general_verdict, -1),
         "status": sol.monodromy.status,
         "error_estimate": sol.monodromy.error_estimate,
     }
@@ -309,6 +312,12 @@ def _dataset(chart: TwoRotorChart, grid: dict[str, np.ndarray]):
             dims, flat["verdict"].reshape(ny, nx),
             {"long_name": "Lyapunov verdict (3.8)", "flag_values": list(range(len(verdict_names))),
              "flag_meanings": " ".join(verdict_names), "missing_value": -1},
+        ),
+        "general_verdict": (
+            dims, flat["general_verdict"].reshape(ny, nx),
+            {"long_name": "general Floquet verdict (multipliers, Krein signatures)",
+             "flag_values": list(range(len(FloquetVerdict))),
+             "flag_meanings": " ".join(v.name for v in FloquetVerdict), "missing_value": -1},
         ),
         "status": (
             dims, flat["status"].reshape(ny, nx),
