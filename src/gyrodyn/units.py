@@ -32,6 +32,7 @@ class QuantityKind:
     si_unit: str
     example: str
     gravitational: bool = False  # accept "g" meaning gram-force
+    needs_angle: bool = False  # the unit must contain an angle ("1 Hz" is not a turn rate)
 
 
 KINDS: dict[str, QuantityKind] = {
@@ -43,6 +44,14 @@ KINDS: dict[str, QuantityKind] = {
         "newton * meter * second", "21e4gf*cm*s or 205.9N*m*s", gravitational=True
     ),
     "frequency_sq": QuantityKind("1 / second ** 2", "2.03e-5/s^2"),
+    "acceleration": QuantityKind("meter / second ** 2", "0.05 m/s^2 or 0.1 kn/s"),
+    "turn_rate": QuantityKind("radian / second", "1 deg/s or 0.0175 rad/s", needs_angle=True),
+    "angular_rate": QuantityKind("radian / second", "8/s or 5 deg/s"),
+    "mass": QuantityKind("kilogram", "10 kg"),
+    "length": QuantityKind("meter", "3.75 mm"),
+    "inertia": QuantityKind(
+        "kilogram * meter ** 2", "6 gf*cm*s^2 or 5.884e-4 kg*m^2", gravitational=True
+    ),
 }
 
 
@@ -112,6 +121,14 @@ def parse_quantity(text: str | float | int, kind: str, parameter: str) -> float:
         as_force = q * ureg.Quantity(1.0, "standard_gravity")
         if as_force.check(target.dimensionality):
             q = as_force
+    if spec.needs_angle and "radian" not in str(q.to_root_units().units):
+        # pint takes the radian as dimensionless: "1 Hz" would silently become 1 rad/s
+        raise InputError(
+            parameter,
+            f"{raw!r} has no angle in its unit",
+            "an angle per time, e.g. deg/s, rad/s or rpm",
+            f"Write e.g. {spec.example}",
+        )
     try:
         return float(q.to(target).magnitude)
     except pint.DimensionalityError:

@@ -17,20 +17,6 @@ from gyrodyn.errors import InputError
 drift_app = typer.Typer(help="Drift of gyroscopes (Kuzmina 1985).", no_args_is_help=True)
 
 
-def _rate(text: str, name: str) -> float:
-    """An angular rate, '8/s', '8 rad/s' or '458 deg/s', in rad/s."""
-    from gyrodyn.units import registry
-
-    ureg = registry()
-    try:
-        q = ureg.Quantity(text.strip())
-        if not q.check("1/[time]"):
-            raise ValueError
-        return float(q.to("rad/s").magnitude)
-    except Exception:
-        raise InputError(name, f"cannot read {text!r} as a rate", "e.g. 8/s or 5 deg/s") from None
-
-
 @drift_app.command("gimbal")
 def drift_gimbal(
     beta0: Annotated[str, typer.Option(help="Inner-ring angle beta0.")] = "30deg",
@@ -49,31 +35,20 @@ def drift_gimbal(
     drift over the true nutation period, and the Magnus drift (Kuzmina 1985)."""
     from gyrodyn.analysis.gimbal_drift import analyze_gimbal_drift
     from gyrodyn.models.gimbal_gyroscope import GimbalGyroscope
-    from gyrodyn.units import parse_quantity, registry
-
-    ureg = registry()
-
-    def inertia(text, name):
-        try:
-            q = ureg.Quantity(text)
-            if q.check("[mass] * [length] * [time]**2"):  # 'g cm s^2': g meant as gram-force
-                q = q * ureg.Quantity(1.0, "standard_gravity")
-            return float(q.to("kg*m^2").magnitude)
-        except Exception as exc:
-            raise InputError(name, f"cannot read {text!r} as a moment of inertia",
-                             "e.g. '6 gf*cm*s^2' or '5.884e-4 kg*m^2'") from exc  # fmt: skip
+    from gyrodyn.units import parse_quantity
 
     try:
         if not 1 <= pieces <= 100_000:
             raise InputError("--pieces", f"got {pieces}", "1 to 100000")
         gyro = GimbalGyroscope(
             parse_quantity(H, "angular_momentum", "--H"),
-            inertia(I, "--I"),
-            inertia(B0, "--B0"),
-            inertia(D, "--D"),
+            parse_quantity(I, "inertia", "--I"),
+            parse_quantity(B0, "inertia", "--B0"),
+            parse_quantity(D, "inertia", "--D"),
         )
         b0 = parse_quantity(beta0, "angle", "--beta0")
-        ad0, bd0 = _rate(alpha_rate0, "--alpha-rate0"), _rate(beta_rate0, "--beta-rate0")
+        ad0 = parse_quantity(alpha_rate0, "angular_rate", "--alpha-rate0")
+        bd0 = parse_quantity(beta_rate0, "angular_rate", "--beta-rate0")
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # quadrature cross-checks report their own accuracy
             result = analyze_gimbal_drift(gyro, b0, ad0, bd0, pieces=pieces)

@@ -106,27 +106,17 @@ def simulate_gyroframe_cmd(
     from gyrodyn.models.gyroframe import Gyroframe, TrihedronMotion, simulate_gyroframe
     from gyrodyn.scenarios.file import load_scenario
     from gyrodyn.scenarios.ship import SteadyTurn
-    from gyrodyn.units import parse_quantity, registry
+    from gyrodyn.units import parse_quantity
 
     try:
         if fmt not in ("netcdf", "csv", "both"):
             raise InputError("--format", f"got {fmt!r}", "netcdf, csv or both")
         if not (0 < rtol < 1e-3):
             raise InputError("--rtol", f"got {rtol!r}", "0 < rtol < 1e-3")
-        ureg = registry()
-
-        def q(text, unit, name):
-            try:
-                return ureg.Quantity(text).to(unit).magnitude
-            except Exception as exc:
-                raise InputError(
-                    name, f"cannot read {text!r} as {unit}", f"a quantity in {unit}"
-                ) from exc
-
         frame = Gyroframe(
             parse_quantity(H, "angular_momentum", "--H"),
-            q(mass, "kg", "--mass"),
-            q(arm, "m", "--arm"),
+            parse_quantity(mass, "mass", "--mass"),
+            parse_quantity(arm, "length", "--arm"),
             damping_N_m_s=(damping,) * 4,
         )
         if scenario is not None:
@@ -136,7 +126,7 @@ def simulate_gyroframe_cmd(
             lat = parse_quantity(latitude, "angle", "--latitude")
             v = parse_quantity(speed, "speed", "--speed")
             c = parse_quantity(course, "angle", "--course")
-            r = q(turn_rate, "rad/s", "--turn-rate")
+            r = parse_quantity(turn_rate, "angular_rate", "--turn-rate")
             maneuver = SteadyTurn(lat, v, c, r)
             total, label = 3 * 3600.0, f"{latitude}, {speed}, course {course}, turn {turn_rate}"
         if duration is not None:

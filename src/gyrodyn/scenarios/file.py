@@ -51,12 +51,10 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-import pint
-
 from gyrodyn.constants.earth import EARTH, Earth
 from gyrodyn.errors import InputError
 from gyrodyn.scenarios.ship import Leg, LegSequence
-from gyrodyn.units import parse_quantity, registry
+from gyrodyn.units import parse_quantity
 
 __all__ = ["Scenario", "ScenarioError", "load_scenario", "parse_scenario"]
 
@@ -72,12 +70,6 @@ _LEG_KEYS: dict[str, tuple[str, ...]] = {
     "circulation": ("kind", "period", "direction", "count"),
     "turn": ("kind", "to_course", "by_angle", "rate", "duration", "direction"),
     "speed": ("kind", "to_speed", "by", "acceleration", "duration"),
-}
-
-# Quantity kinds that gyrodyn.units does not know: (SI unit, example spelling).
-_EXTRA_KINDS: dict[str, tuple[str, str]] = {
-    "acceleration": ("meter / second ** 2", "0.05 m/s^2 or 0.1 kn/s"),
-    "turn_rate": ("radian / second", "1 deg/s or 0.0175 rad/s"),
 }
 
 
@@ -165,53 +157,6 @@ class _Problems:
         self.add(path, exc.problem, exc.allowed, exc.hint)
 
 
-def _parse_extra_quantity(text: str | float | int, kind: str, parameter: str) -> float:
-    """Parse an acceleration (to m/s^2) or a turn rate (to rad/s), like ``parse_quantity``."""
-    si_unit, example = _EXTRA_KINDS[kind]
-    if isinstance(text, int | float):
-        raise InputError(
-            parameter,
-            f"the number {text!r} has no unit",
-            f"a quantity in {si_unit} or a compatible unit",
-            f"Write it with its unit, e.g. {example}",
-        )
-    raw = str(text).strip()
-    ureg = registry()
-    try:
-        q = ureg.Quantity(raw)
-    except Exception as exc:  # pint raises several unrelated types for bad text
-        raise InputError(
-            parameter,
-            f"cannot read {raw!r} as a quantity ({exc})",
-            f"a number with a unit, e.g. {example}",
-        ) from None
-    if not isinstance(q, pint.Quantity) or q.unitless:
-        raise InputError(
-            parameter,
-            f"{raw!r} has no unit",
-            f"a quantity in {si_unit} or a compatible unit",
-            f"Write it with its unit, e.g. {example}",
-        )
-    try:
-        value = float(q.to(si_unit).magnitude)
-    except pint.DimensionalityError:
-        raise InputError(
-            parameter,
-            f"{raw!r} has dimension {q.dimensionality}, not that of {si_unit}",
-            f"a quantity convertible to {si_unit}",
-            f"e.g. {example}",
-        ) from None
-    if kind == "turn_rate" and "radian" not in str(q.to_root_units().units):
-        # pint takes the radian as dimensionless: "1 Hz" would silently become 1 rad/s
-        raise InputError(
-            parameter,
-            f"{raw!r} has no angle in its unit",
-            "an angle per time, e.g. deg/s, rad/s or rpm",
-            f"Write e.g. {example}",
-        )
-    return value
-
-
 _EXAMPLES = {
     "angle": "80 deg",
     "speed": "30 kn",
@@ -233,10 +178,7 @@ def _quantity(problems: _Problems, table: dict, key: str, path: str, kind: str) 
         )
         return None
     try:
-        if kind in _EXTRA_KINDS:
-            result = _parse_extra_quantity(value, kind, where)
-        else:
-            result = parse_quantity(value, kind, where)
+        result = parse_quantity(value, kind, where)
     except InputError as exc:
         problems.add_error(where, exc)
         return None
