@@ -14,8 +14,8 @@ import math
 import time
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
+from bench_chart import loop, subset  # same directory: run as a script
 from gyrodyn.constants import EARTH
 from gyrodyn.models.two_rotor_gyrocompass import HighLatitudeCompass
 from gyrodyn.stability import monodromy
@@ -49,20 +49,7 @@ def main() -> None:
 
     k = args.baseline_points
     t0 = time.perf_counter()
-    ref = []
-    for i in range(k):
-        one = HighLatitudeCompass(
-            hl.latitude_rad, hl.earth_rate_rad_s, hl.nu2, hl.p2, hl.mu[i], hl.omega_rad_s[i]
-        )
-        sol = solve_ivp(
-            lambda t, y, one=one: (one.matrix(t) @ y.reshape(4, 4)).ravel(),
-            (0.0, float(one.period_s)),
-            np.eye(4).ravel(),
-            method="DOP853",
-            rtol=1e-10,
-            atol=1e-13,
-        )
-        ref.append(sol.y[:, -1].reshape(4, 4))
+    ref = loop(subset(hl, k), 1e-10, 1e-13)  # the same per-point DOP853 loop as bench_chart
     t_loop = time.perf_counter() - t0
     err = np.max(np.abs(np.array(ref) - res.matrix[:k])) / np.max(np.abs(res.matrix[:k]))
 
