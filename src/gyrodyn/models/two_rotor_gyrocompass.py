@@ -438,6 +438,7 @@ class HighLatitudeCompass:
             4,
             symplectic_form_tuned(self.latitude_rad),
             "Koshlyakov 1959 (4.5)",
+            harmonics=1,
         )
 
     def energy_weights(self) -> NDArray:
@@ -483,17 +484,16 @@ def _period_of(motion: Maneuver) -> NDArray:
     return np.asarray(period, dtype=float)
 
 
-def _sample_speeds(
-    compass: TwoRotorGyrocompass, motion: Maneuver, period: NDArray, tuned: bool
+def _speed_limits(
+    compass: TwoRotorGyrocompass, motion: Maneuver, tuned: bool
 ) -> tuple[NDArray, NDArray]:
-    """sin^2(eps0) on 512 samples of a period and the largest ship speed per point.
+    """sin^2(eps0) at the initial latitude's largest absolute speed, and the largest ship
+    speed, per point (:meth:`Maneuver.speed_maxima`).
 
     Raises if cos(eps0) of (1.1) reaches 1 anywhere: the compass then has no equilibrium.
     """
     e = compass.earth
-    t = np.linspace(0.0, 1.0, 513)[:-1].reshape((-1,) + (1,) * period.ndim) * period
-    v_n, v_e = motion.velocity(t)
-    V = absolute_speed_m_s(motion.latitude0_rad, v_n, v_e, e)
+    ship_speed, V = motion.speed_maxima()
     cos_e = V / e.equatorial_speed_m_s if tuned else compass.cos_eps0(V)
     worst = float(np.max(cos_e))
     if worst >= 1.0:
@@ -509,7 +509,7 @@ def _sample_speeds(
             limit,
             "Reduce the ship speed, or increase 2B / decrease Pl",
         )
-    return 1.0 - cos_e**2, np.max(np.hypot(v_n, v_e), axis=0)
+    return 1.0 - cos_e**2, ship_speed
 
 
 def two_rotor_system(
@@ -559,7 +559,7 @@ def two_rotor_system(
         nu2 = e.schuler_frequency_sq
         if form == "simplified":
             sin2 = np.sin(phi0) ** 2
-            _, ship_speed = _sample_speeds(compass, motion, period, tuned=True)
+            _, ship_speed = _speed_limits(compass, motion, tuned=True)
             p2 = compass.p2(sin2)
             mu = float(np.max(ship_speed / (e.equatorial_speed_m_s * np.cos(phi0))))
             if mu > _MU_LIMIT:
@@ -577,8 +577,10 @@ def two_rotor_system(
                 )
 
             name = "Koshlyakov 1959 (4.5), simplified"
+            # A(t) is affine in a_N(t): as many harmonics as the manoeuvre's velocity
+            harmonics = motion.harmonics
         else:
-            _sample_speeds(compass, motion, period, tuned=True)
+            _speed_limits(compass, motion, tuned=True)
 
             def A(t):
                 v_n, v_e = motion.velocity(t)
@@ -589,9 +591,10 @@ def two_rotor_system(
                 return tuned_matrix(phi0, e.rate_rad_s, nu2, compass.p2(sin2), Omega)
 
             name = "Koshlyakov 1959 (2.3) with (3.4)/(3.5)"
+            harmonics = None
         J = symplectic_form_tuned(phi0)
     else:
-        _sample_speeds(compass, motion, period, tuned=False)
+        _speed_limits(compass, motion, tuned=False)
 
         # z = D y with the constant scaling of (2.1) at the initial point: the state is then
         # comparable with x of the other forms and the error control sees balanced entries.
@@ -617,8 +620,9 @@ def two_rotor_system(
             )
 
         name = "Koshlyakov 1959 (1.2), full"
+        harmonics = None
         J = symplectic_form_full(compass) / (d[..., :, None] * d[..., None, :])
-    return LinearPeriodicSystem(A, period, 4, J, name)
+    return LinearPeriodicSystem(A, period, 4, J, name, harmonics)
 
 
 def constant_coefficient_stable(p2: ArrayLike, nu2: ArrayLike, Omega2: ArrayLike) -> NDArray:

@@ -126,6 +126,28 @@ class Maneuver(ABC):
         """Latitude of the ship at time ``t`` (rad): d(latitude)/dt = v_N / R."""
         return self.latitude0_rad + self._state(t)[4] / self.earth.radius_m
 
+    @property
+    def harmonics(self) -> int | None:
+        """Number of harmonics of ``2 pi t / period_s`` if the velocity history is exactly a
+        trigonometric polynomial (a circulation: 1), else ``None``."""
+        return None
+
+    def speed_maxima(self, samples: int = 512) -> tuple[NDArray, NDArray]:
+        """Largest ship speed ``|v|`` and largest absolute speed ``V`` of (1.1) (at the initial
+        latitude) over one period, m/s, arrays of ``batch_shape``.
+
+        Sampled at ``samples`` equally spaced times of a period (of the legs' duration if the
+        history does not repeat); subclasses with a closed form override this.
+        """
+        period = self.period_s
+        if period is None or np.any(~np.isfinite(np.asarray(period))):
+            period = np.asarray(getattr(self, "duration_s", 0.0), dtype=float)
+        period = np.asarray(period, dtype=float)
+        t = np.linspace(0.0, 1.0, samples + 1)[:-1].reshape((-1,) + (1,) * period.ndim) * period
+        v_n, v_e = self.velocity(t)
+        east = self.earth.equatorial_speed_m_s * np.cos(self.latitude0_rad) + v_e
+        return np.max(np.hypot(v_n, v_e), axis=0), np.max(np.hypot(east, v_n), axis=0)
+
     # Named constructors -------------------------------------------------------------------
     @staticmethod
     def constant(
@@ -221,6 +243,20 @@ class SteadyTurn(Maneuver):
         rate = np.abs(self.turn_rate_rad_s)
         with np.errstate(divide="ignore"):
             return np.where(rate > 0, 2 * np.pi / np.where(rate > 0, rate, 1.0), np.inf)
+
+    @property
+    def harmonics(self) -> int:
+        return 1
+
+    def speed_maxima(self, samples: int = 512) -> tuple[NDArray, NDArray]:
+        """Closed form: ``|v|`` is constant; on a turn the course passes East, where
+        ``V = R u cos(phi) + v`` is largest, on a straight course V is that of the course."""
+        v = self.speed_m_s
+        east_speed = self.earth.equatorial_speed_m_s * np.cos(self._lat)
+        c = self.initial_course_rad
+        straight = np.hypot(east_speed + v * np.sin(c), v * np.cos(c))
+        V = np.where(self.turn_rate_rad_s != 0, east_speed + v, straight)
+        return v.copy(), V
 
     @property
     def circulation_frequency_rad_s(self) -> NDArray:

@@ -73,6 +73,11 @@ class LinearPeriodicSystem:
         satisfies ``M^T J M = J``, hence the characteristic equation is reciprocal.
     name : str
         What the system is, for reports.
+    harmonics : int, optional
+        Set by a model that knows ``A(t)`` to be exactly a trigonometric polynomial in
+        ``2 pi t / T`` with at most this many harmonics (Koshlyakov's (4.5) on a circulation:
+        1). The Taylor fast path then takes its Fourier coefficients from ``2 harmonics + 2``
+        samples, with no search for the truncation.
     """
 
     matrix: MatrixFunction
@@ -80,6 +85,7 @@ class LinearPeriodicSystem:
     dimension: int
     symplectic_form: NDArray | None = None
     name: str = ""
+    harmonics: int | None = None
 
 
 @dataclass(frozen=True)
@@ -121,6 +127,7 @@ class MonodromyResult:
     Attributes
     ----------
     matrix : ndarray, shape (*batch_shape, n, n)
+        ``M``, or at points with ``log_scale > 0`` the finite ``M exp(-log_scale)``.
     status : ndarray of int, shape batch_shape
         :class:`MonodromyStatus` codes; :meth:`statuses` gives the members.
     error_estimate : ndarray, shape batch_shape
@@ -128,6 +135,9 @@ class MonodromyResult:
     liouville_residual : ndarray, shape batch_shape
         ``|det M - exp(int_0^T tr A)| / exp(int_0^T tr A)``.
     steps : int
+    log_scale : ndarray, shape batch_shape, optional
+        ``M = matrix * exp(log_scale)``: nonzero only where M itself would overflow (the
+        engine renormalizes X on the way); ``None`` means zero everywhere.
     """
 
     matrix: NDArray
@@ -135,6 +145,24 @@ class MonodromyResult:
     error_estimate: NDArray
     liouville_residual: NDArray
     steps: int
+    log_scale: NDArray | None = None
+
+    def log_multipliers(self) -> NDArray:
+        """``log rho`` of the eigenvalues of M, complex, shape (..., n), by decreasing modulus.
+
+        Exact in log form where M overflows: ``log rho = log_scale + log eig(matrix)``.
+        """
+        M = np.where(np.isfinite(self.matrix), self.matrix, np.nan)
+        finite = np.all(np.isfinite(M), axis=(-2, -1))
+        rho = np.full(M.shape[:-1], np.nan, dtype=complex)
+        if np.any(finite):
+            rho[finite] = np.linalg.eigvals(M[finite])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            logs = np.log(np.abs(rho)) + 1j * np.angle(rho)
+        if self.log_scale is not None:
+            logs = logs + np.asarray(self.log_scale)[..., None]
+        order = np.argsort(-np.nan_to_num(logs.real, nan=-np.inf), axis=-1)
+        return np.take_along_axis(logs, order, axis=-1)
 
     @property
     def ok(self) -> NDArray:

@@ -23,8 +23,10 @@ from gyrodyn.stability.verdict import floquet_verdict
 
 __all__ = ["FloquetSolution", "floquet_monodromy", "max_amplification", "solve_floquet"]
 
-#: Harmonics above which "auto" leaves the Taylor path (its cost grows like K p^2).
+#: Harmonics of the first Fourier probe, and of the second, beyond which "auto" leaves the
+#: Taylor path for the Runge-Kutta engine (A(t) then is not smooth enough to be worth it).
 AUTO_MAX_HARMONICS = 8
+MAX_HARMONICS = 64
 
 
 def floquet_monodromy(
@@ -32,22 +34,33 @@ def floquet_monodromy(
 ) -> MonodromyResult:
     """Monodromy matrices by the best available path.
 
+    A system that declares its harmonics (:attr:`LinearPeriodicSystem.harmonics`, at most 64)
+    goes straight to the Taylor path with exact coefficients under "auto" and "taylor".
     ``method="taylor"``: the structured fast path (:mod:`gyrodyn.stability.taylor`) on the
     Fourier form of A(t); refused if A(t) is not a trigonometric polynomial (to rtol) with at
-    most 64 harmonics. ``"auto"``: Taylor when A(t) has at most ``AUTO_MAX_HARMONICS``
-    harmonics, else the batched Runge-Kutta engine (:func:`monodromy`). Any other value is
+    most 64 harmonics. ``"auto"``: Taylor when A(t) is resolved by ``AUTO_MAX_HARMONICS``,
+    or else by ``MAX_HARMONICS`` harmonics, else the batched Runge-Kutta engine
+    (:func:`monodromy`). Any other value is
     passed to :func:`monodromy` (``"dop54"``...).
     """
+    if method in ("auto", "taylor") and system.harmonics is not None and system.harmonics <= 64:
+        trig = TrigPolynomialSystem.from_function(
+            system.matrix, system.period_s, max_harmonics=max(system.harmonics, 1), exact=True
+        )
+        return monodromy_trig(trig, rtol=rtol)
     if method in ("auto", "taylor"):
-        K = AUTO_MAX_HARMONICS if method == "auto" else 64
-        trig = TrigPolynomialSystem.from_function(system.matrix, system.period_s, max_harmonics=K)
-        resolved = bool(np.all(trig.truncation * trig.period_s <= 0.01 * rtol))
-        if resolved:
-            return monodromy_trig(trig, rtol=rtol)
+        # a cheap probe first; analytic A(t) (e.g. the exact form (2.3)) need more harmonics
+        for K in (AUTO_MAX_HARMONICS, MAX_HARMONICS):
+            trig = TrigPolynomialSystem.from_function(
+                system.matrix, system.period_s, max_harmonics=K
+            )
+            if bool(np.all(trig.truncation * trig.period_s <= 0.01 * rtol)):
+                return monodromy_trig(trig, rtol=rtol)
         if method == "taylor":
             raise InputError(
                 "method",
-                "A(t) is not a trigonometric polynomial with <= 64 harmonics to within rtol",
+                f"A(t) is not a trigonometric polynomial with <= {MAX_HARMONICS} harmonics to "
+                "within rtol",
                 "method='auto' or a Runge-Kutta method",
             )
         method = "auto"
@@ -104,7 +117,10 @@ class FloquetSolution:
         as 100 times the integration error estimate (at least 1e-9)."""
         tol = np.maximum(100 * np.asarray(self.monodromy.error_estimate, dtype=float), 1e-9)
         return floquet_verdict(
-            self.monodromy.matrix, tol=tol, symplectic_form=self.system.symplectic_form
+            self.monodromy.matrix,
+            tol=tol,
+            symplectic_form=self.system.symplectic_form,
+            multipliers=self.multipliers,
         )
 
     @property

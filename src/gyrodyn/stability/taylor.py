@@ -91,41 +91,62 @@ class TrigPolynomialSystem:
 
     @classmethod
     def from_function(
-        cls, A, period_s: ArrayLike, *, max_harmonics: int = 64, tol: float = 1e-14
+        cls,
+        A,
+        period_s: ArrayLike,
+        *,
+        max_harmonics: int = 64,
+        tol: float = 1e-14,
+        exact: bool = False,
     ) -> TrigPolynomialSystem:
         """Fourier coefficients of a smooth periodic ``A(t)`` (batched callable), by FFT.
 
         ``A`` is sampled at ``N = 2 max_harmonics + 2`` times per period (times per point:
         ``t = T j / N``); harmonics above ``max_harmonics`` are dropped and the largest dropped
-        or unresolved coefficient is recorded as ``truncation``.
+        or unresolved coefficient is recorded as ``truncation`` (from the top of the spectrum
+        and from three off-grid probes, which catch harmonics aliased onto low ones).
+        Coefficients below ``tol`` times the largest value of their entry are FFT roundoff
+        and set to exact zeros (the kernel and the symmetry detection use the zero pattern).
+
+        ``exact=True``: the caller knows A(t) to be a trigonometric polynomial with at most
+        ``max_harmonics`` harmonics (:attr:`LinearPeriodicSystem.harmonics`); the samples then
+        determine it exactly and no truncation is searched for.
         """
+        if not (isinstance(max_harmonics, int | np.integer) and 1 <= max_harmonics <= 256):
+            raise InputError("max_harmonics", f"got {max_harmonics!r}", "an integer 1..256")
         T = np.asarray(period_s, dtype=float)
         N = 2 * max_harmonics + 2
         samples = np.stack([np.asarray(A(T * (j / N)), dtype=float) for j in range(N)], axis=-3)
-        coef = np.fft.rfft(samples, axis=-3) / N  # (..., N//2+1, n, n)
-        A0 = coef[..., 0, :, :].real
+        n = samples.shape[-1]
+        if samples.shape[-2:] != (n, n):
+            raise InputError("A(t)", f"returned shape {samples.shape[:-3] + samples.shape[-2:]}",
+                             "(..., n, n)")  # fmt: skip
+        if N <= 16:  # a direct DFT is cheaper than the FFT's overhead for a few samples
+            angle = 2 * np.pi * np.outer(np.arange(N // 2 + 1), np.arange(N)) / N
+            coef = np.einsum("kj,...jil->...kil", np.exp(-1j * angle), samples) / N
+        else:
+            coef = np.fft.rfft(samples, axis=-3) / N  # (..., N//2+1, n, n)
         K = max_harmonics
+        floor = tol * np.max(np.abs(samples), axis=-3)  # (..., n, n): roundoff level per entry
+        A0 = coef[..., 0, :, :].real
         C = 2 * coef[..., 1 : K + 1, :, :].real
         S = -2 * coef[..., 1 : K + 1, :, :].imag
-        # the top harmonic measures what the sampling does not resolve
+        A0 = np.where(np.abs(A0) <= floor, 0.0, A0)
+        C = np.where(np.abs(C) <= floor[..., None, :, :], 0.0, C)
+        S = np.where(np.abs(S) <= floor[..., None, :, :], 0.0, S)
+        used = np.any((C != 0) | (S != 0), axis=(-2, -1))  # (..., K)
+        used = np.any(used.reshape(-1, K), axis=0) if used.ndim > 1 else used
+        keep = max(int(np.max(np.nonzero(used)[0], initial=-1)) + 1, 1)
+        out = cls.from_coefficients(A0, C[..., :keep, :, :], S[..., :keep, :, :], T)
+        if exact:
+            return out
         scale = np.maximum(np.max(np.abs(A0), axis=(-2, -1)), 1e-300)
         tail = np.max(np.abs(coef[..., K + 1 :, :, :]), axis=(-3, -2, -1)) * 2
-        used = np.max(np.abs(C) + np.abs(S), axis=(-2, -1))  # (..., K)
-        small = np.abs(C) <= tol * scale[..., None, None, None]
-        C = np.where(small, 0.0, C)
-        S = np.where(np.abs(S) <= tol * scale[..., None, None, None], 0.0, S)
-        A0 = np.where(np.abs(A0) <= tol * scale[..., None, None], 0.0, A0)
-        used = np.max(np.abs(C) + np.abs(S), axis=(-2, -1))
-        keep = int(np.max(np.nonzero(np.any(used > tol * scale[..., None], axis=tuple(range(used.ndim - 1))))[0], initial=-1)) + 1  # fmt: skip
-        out = cls.from_coefficients(
-            A0, C[..., : max(keep, 1), :, :], S[..., : max(keep, 1), :, :], T
-        )
+        tail = np.where(tail <= tol * scale, 0.0, tail)
         trunc = np.array(np.broadcast_to(tail, out.batch_shape).reshape(-1))
-        fitted = cls(out.A0, out.C, out.S, out.period_s, out.batch_shape, trunc)
-        # off-grid probes catch what the grid aliases (a harmonic above N/2 folds onto a low one)
         for frac in (0.1234567, 0.5678901, 0.9012345):
             t = T * frac
-            miss = np.abs(np.asarray(A(t), dtype=float) - fitted.matrix(t))
+            miss = np.abs(np.asarray(A(t), dtype=float) - out.matrix(t))
             miss = np.broadcast_to(np.max(miss, axis=(-2, -1)), out.batch_shape).reshape(-1)
             trunc = np.maximum(trunc, miss)
         return cls(out.A0, out.C, out.S, out.period_s, out.batch_shape, trunc)
@@ -149,178 +170,322 @@ class TrigPolynomialSystem:
         return A.reshape(*self.batch_shape, self.dimension, self.dimension)
 
 
-@numba.njit(cache=True)
-def _product(nz, count, A, X, out):  # pragma: no cover - compiled
-    """out = A X over the first ``count`` entries (i, l) of A's nonzero pattern ``nz``."""
-    n = X.shape[0]
+_SIGN_P = np.array([1.0, 0.0, -1.0, 0.0])
+_SIGN_Q = np.array([0.0, 1.0, 0.0, -1.0])
+
+
+@numba.njit(cache=True, fastmath={"contract"})
+def _integrate(A0, nz0, ent, a, b, w, t0, t_end, T, tol, p, max_steps, X, Xc, tmp, g, kp, trig, sp, sq, ntup):  # pragma: no cover  # fmt: skip
+    """X <- Phi(t_end, t0) (from X(t0) = I); returns (status, error, steps, log_scale).
+
+    ``X(t_end) = exp(log_scale) * X`` (X is renormalized when it grows past 1e100, so that
+    violently unstable points keep a finite matrix and their multipliers in log form).
+    ``ntup`` is a tuple of n zeros: its length is a compile-time constant, so that the loops
+    over a matrix row are unrolled (one compiled specialization per dimension).
+    """
+    n = len(ntup)
+    E = ent.shape[0]
+    K = a.shape[1]
     for i in range(n):
-        for j in range(n):
-            out[i, j] = 0.0
-    for e in range(count):
-        i, l2 = nz[e, 0], nz[e, 1]
-        a = A[i, l2]
-        for j in range(n):
-            out[i, j] += a * X[l2, j]
-
-
-@numba.njit(cache=True)
-def _one_point(
-    A0, C, S, nz0, nzC, nzS, cntC, cntS, T_end, T, tol, order, max_steps, M
-):  # pragma: no cover
-    n = A0.shape[0]
-    K = C.shape[0]
-    p = order
-    w = 2.0 * math.pi / T
-    Xc = np.zeros((p + 1, n, n))
-    CX = np.zeros((K, p + 1, n, n))
-    SX = np.zeros((K, p + 1, n, n))
-    tmp = np.zeros((n, n))
-    ck = np.zeros((K, p + 1))
-    sk = np.zeros((K, p + 1))
-    X = np.eye(n)
-    t = 0.0
+        for c in range(n):
+            X[i, c] = 1.0 if i == c else 0.0
+    t = t0
     err = 0.0
+    log_scale = 0.0
     steps = 0
-    while t < T_end:
+    while t < t_end:
         if steps >= max_steps:
-            M[:, :] = X
-            return _MAX_STEPS, err, steps
-        # Taylor coefficients of cos(k w (t + tau)) and sin(...) in tau
+            return _MAX_STEPS, err, steps, log_scale
+        # Taylor coefficients of the varying entries about t: for cos(kwt + kw tau) and
+        # sin(...), order j is (kw)^j / j! times +-cos or +-sin (period 4 in j)
         for k in range(K):
-            kw = (k + 1) * w
-            c0, s0 = math.cos(kw * t), math.sin(kw * t)
-            fac = 1.0
+            trig[k, 0] = math.cos((k + 1) * w * t)
+            trig[k, 1] = math.sin((k + 1) * w * t)
+        for e in range(E):
             for j in range(p + 1):
-                r = j % 4
-                if r == 0:
-                    dc, ds = c0, s0
-                elif r == 1:
-                    dc, ds = -s0, c0
-                elif r == 2:
-                    dc, ds = -c0, -s0
-                else:
-                    dc, ds = s0, -c0
-                ck[k, j] = fac * dc
-                sk[k, j] = fac * ds
-                fac *= kw / (j + 1)
-        Xc[0, :, :] = X
+                g[e, j] = 0.0
+            for k in range(K):
+                ak, bk = a[e, k], b[e, k]
+                if ak == 0.0 and bk == 0.0:
+                    continue
+                P = ak * trig[k, 0] + bk * trig[k, 1]
+                Q = bk * trig[k, 0] - ak * trig[k, 1]
+                for j in range(p + 1):
+                    g[e, j] += kp[k, j] * (sp[j & 3] * P + sq[j & 3] * Q)
+        # X_{m+1} = (A0 X_m + sum_e sum_j g_ej E_e X_{m-j}) / (m + 1) over the nonzeros
+        for i in range(n):
+            for c in range(n):
+                Xc[0, i, c] = X[i, c]
         for m in range(p):
-            # products with the constant matrices, once per order, over their nonzeros
-            for k in range(K):
-                if cntC[k]:
-                    _product(nzC[k], cntC[k], C[k], Xc[m], CX[k, m])
-                if cntS[k]:
-                    _product(nzS[k], cntS[k], S[k], Xc[m], SX[k, m])
-            _product(nz0, nz0.shape[0], A0, Xc[m], tmp)
-            for k in range(K):
-                if cntC[k]:
-                    for j in range(m + 1):
-                        c = ck[k, j]
-                        for i in range(n):
-                            for j2 in range(n):
-                                tmp[i, j2] += c * CX[k, m - j, i, j2]
-                if cntS[k]:
-                    for j in range(m + 1):
-                        c = sk[k, j]
-                        for i in range(n):
-                            for j2 in range(n):
-                                tmp[i, j2] += c * SX[k, m - j, i, j2]
+            # accumulate in tmp, not in a view of Xc: no aliasing, so the c-loops vectorize
+            for i in range(n):
+                for c in range(n):
+                    tmp[i, c] = 0.0
+            for z in range(nz0.shape[0]):
+                i, l2 = nz0[z, 0], nz0[z, 1]
+                av = A0[i, l2]
+                for c in range(n):
+                    tmp[i, c] += av * Xc[m, l2, c]
+            for e in range(E):
+                i, l2 = ent[e, 0], ent[e, 1]
+                for j in range(m + 1):
+                    gv = g[e, j]
+                    for c in range(n):
+                        tmp[i, c] += gv * Xc[m - j, l2, c]
             inv = 1.0 / (m + 1)
             for i in range(n):
-                for j2 in range(n):
-                    Xc[m + 1, i, j2] = tmp[i, j2] * inv
+                for c in range(n):
+                    Xc[m + 1, i, c] = tmp[i, c] * inv
         nX = 0.0
         n1 = 0.0
         n2 = 0.0
         for i in range(n):
-            for j2 in range(n):
-                nX = max(nX, abs(X[i, j2]))
-                n1 = max(n1, abs(Xc[p - 1, i, j2]))
-                n2 = max(n2, abs(Xc[p, i, j2]))
-        h = T_end - t
+            for c in range(n):
+                nX = max(nX, abs(X[i, c]))
+                n1 = max(n1, abs(Xc[p - 1, i, c]))
+                n2 = max(n2, abs(Xc[p, i, c]))
+        if not (math.isfinite(n1) and math.isfinite(n2)):
+            return _NONFINITE, np.inf, steps, log_scale
+        h = t_end - t
         if n1 > 0.0:
             h = min(h, SAFETY * (tol * nX / n1) ** (1.0 / (p - 1)))
         if n2 > 0.0:
             h = min(h, SAFETY * (tol * nX / n2) ** (1.0 / p))
-        if not (h > 1e-14 * T) and T_end - t > 1e-14 * T:
-            M[:, :] = X
-            return _UNDERFLOW, err, steps
+        if not (h > 1e-14 * T) and t_end - t > 1e-14 * T:
+            return _UNDERFLOW, err, steps, log_scale
         err += (n1 * h ** (p - 1) + n2 * h**p) / nX
         for i in range(n):  # X(t + h) by Horner
-            for j2 in range(n):
-                y = Xc[p, i, j2]
-                for m in range(p - 1, -1, -1):
-                    y = y * h + Xc[m, i, j2]
-                X[i, j2] = y
-        t = t + h if T_end - t > h else T_end
+            for c in range(n):
+                X[i, c] = Xc[p, i, c]
+        for m in range(p - 1, -1, -1):
+            for i in range(n):
+                for c in range(n):
+                    X[i, c] = X[i, c] * h + Xc[m, i, c]
+        big = 0.0
+        for i in range(n):
+            for c in range(n):
+                big = max(big, abs(X[i, c]))
+        if big > 1e100:  # keep the scale apart: the multipliers then live in log form
+            log_scale += math.log(big)
+            for i in range(n):
+                for c in range(n):
+                    X[i, c] /= big
+        t = t + h if t_end - t > h else t_end
         steps += 1
-    M[:, :] = X
-    return _OK, err, steps
+    return _OK, err, steps, log_scale
+
+
+@numba.njit(cache=True)
+def _invert(X, Xi, W):  # pragma: no cover - compiled
+    """Xi <- X^-1 by Gauss-Jordan with partial pivoting (no allocation); False if singular."""
+    n = X.shape[0]
+    for i in range(n):
+        for j in range(n):
+            W[i, j] = X[i, j]
+            Xi[i, j] = 1.0 if i == j else 0.0
+    for col in range(n):
+        piv = col
+        for i in range(col + 1, n):
+            if abs(W[i, col]) > abs(W[piv, col]):
+                piv = i
+        if W[piv, col] == 0.0:
+            return False
+        if piv != col:
+            for j in range(n):
+                W[col, j], W[piv, j] = W[piv, j], W[col, j]
+                Xi[col, j], Xi[piv, j] = Xi[piv, j], Xi[col, j]
+        d = 1.0 / W[col, col]
+        for j in range(n):
+            W[col, j] *= d
+            Xi[col, j] *= d
+        for i in range(n):
+            if i != col:
+                f = W[i, col]
+                if f != 0.0:
+                    for j in range(n):
+                        W[i, j] -= f * W[col, j]
+                        Xi[i, j] -= f * Xi[col, j]
+    return True
+
+
+@numba.njit(cache=True)
+def _reflect(r, X, Xi, W, G, v, u):  # pragma: no cover - compiled
+    """X <- ``R X^-1 R X`` (R = diag(r)); returns the roundoff amplification of the inverse.
+
+    The amplification is the Perron root of ``|X^-1| |X|`` (Skeel's condition matrix), which
+    unlike ``||X|| ||X^-1||`` does not see a mere diagonal scaling of the state variables;
+    infinity if X is singular.
+    """
+    n = X.shape[0]
+    if not _invert(X, Xi, W):
+        return np.inf
+    for i in range(n):
+        for j in range(n):
+            s = 0.0
+            gs = 0.0
+            for l2 in range(n):
+                s += r[i] * Xi[i, l2] * r[l2] * X[l2, j]
+                gs += abs(Xi[i, l2]) * abs(X[l2, j])
+            W[i, j] = s
+            G[i, j] = gs
+    for i in range(n):
+        for j in range(n):
+            X[i, j] = W[i, j]
+        v[i] = 1.0
+    lam = 0.0
+    for _ in range(30):  # power iteration; G > 0 entrywise in practice
+        lam = 0.0
+        for i in range(n):
+            s = 0.0
+            for j in range(n):
+                s += G[i, j] * v[j]
+            u[i] = s
+            lam = max(lam, s)
+        if not (lam > 0.0):
+            break
+        for i in range(n):
+            v[i] = u[i] / lam
+    return lam
+
+
+@numba.njit(cache=True)
+def _finite(q, T, A0, a, b):  # pragma: no cover - compiled
+    if not math.isfinite(T[q]):
+        return False
+    for x in A0[q].ravel():
+        if not math.isfinite(x):
+            return False
+    for x in a[q].ravel():
+        if not math.isfinite(x):
+            return False
+    for x in b[q].ravel():
+        if not math.isfinite(x):
+            return False
+    return True
 
 
 @numba.njit(parallel=True, cache=True)
-def _kernel(A0, C, S, nz0, nzC, nzS, cntC, cntS, rsign, half, T, tol, order, max_steps, M,
-            status, err, steps):  # pragma: no cover  # fmt: skip
-    for q in numba.prange(A0.shape[0]):
-        finite = np.isfinite(T[q]) and np.all(np.isfinite(A0[q]))
-        finite = finite and np.all(np.isfinite(C[q])) and np.all(np.isfinite(S[q]))
-        if not finite:
-            status[q] = _NONFINITE
-            err[q] = np.inf
-            M[q, :, :] = np.nan
-            continue
-        T_end = 0.5 * T[q] if half else T[q]
-        s, e, k = _one_point(A0[q], C[q], S[q], nz0, nzC, nzS, cntC, cntS, T_end, T[q], tol,
-                             order, max_steps, M[q])  # fmt: skip
-        if half and s == _OK:
-            # reversing symmetry R A(-t) R = -A(t): M = R X(T/2)^-1 R X(T/2)
-            Xh = M[q].copy()
-            Xi = np.linalg.inv(Xh)
-            n = Xh.shape[0]
-            for i in range(n):
-                for j in range(n):
-                    a = 0.0
-                    for l2 in range(n):
-                        a += rsign[i] * Xi[i, l2] * rsign[l2] * Xh[l2, j]
-                    M[q, i, j] = a
-            e = 2.0 * e
-        status[q] = s
-        err[q] = e
-        steps[q] = k
+def _kernel(A0, nz0, ent, a, b, T, mode, r_half, r_quarter, tol, order, max_steps, block, M, status,
+            err, steps, log_scale, ntup):  # pragma: no cover  # fmt: skip
+    P, n = A0.shape[0], A0.shape[1]
+    E, K, p = a.shape[1], a.shape[2], order
+    for blk in numba.prange((P + block - 1) // block):
+        # one workspace per block of points, not per point
+        X = np.empty((n, n))
+        Y = np.empty((n, n))
+        Xi = np.empty((n, n))
+        W = np.empty((n, n))
+        G = np.empty((n, n))
+        v = np.empty(n)
+        u = np.empty(n)
+        Xc = np.empty((p + 1, n, n))
+        tmp = np.empty((n, n))
+        g = np.empty((max(E, 1), p + 1))
+        kp = np.empty((max(K, 1), p + 1))
+        trig = np.empty((max(K, 1), 2))
+        for q in range(blk * block, min(P, (blk + 1) * block)):
+            if not _finite(q, T, A0, a, b):
+                status[q] = _NONFINITE
+                err[q] = np.inf
+                M[q, :, :] = np.nan
+                continue
+            w = 2.0 * math.pi / T[q]
+            for k in range(K):
+                kw = (k + 1) * w
+                kp[k, 0] = 1.0
+                for j in range(1, p + 1):
+                    kp[k, j] = kp[k, j - 1] * kw / j
+            # symmetric modes integrate a half or a quarter period and reflect; they fall back
+            # to the full period where the reflection's roundoff (cond * eps) would exceed tol
+            # symmetric modes integrate part of the period and reflect; they fall back to the
+            # full period where the reflections' roundoff (amplification * eps) would exceed tol
+            md = mode
+            Tq = T[q]
+            while True:
+                t_end = Tq / (1.0 if md == 0 else (2.0 if md == 1 else 4.0))
+                s, e, k_, ls = _integrate(A0[q], nz0, ent, a[q], b[q], w, 0.0, t_end, Tq, tol, p,
+                                          max_steps, X, Xc, tmp, g, kp, trig, _SIGN_P, _SIGN_Q, ntup)  # fmt: skip
+                if s != _OK or md == 0:
+                    break
+                Y[:, :] = X
+                if md == 1:  # about 0: M = R X(T/2)^-1 R X(T/2)
+                    kappa = _reflect(r_half, Y, Xi, W, G, v, u)
+                    e = e * (1.0 + kappa)
+                elif md == 2:  # about T/4, then about 0
+                    c1 = _reflect(r_quarter, Y, Xi, W, G, v, u)
+                    c2 = _reflect(r_half, Y, Xi, W, G, v, u)
+                    e = e * (1.0 + c1) * (1.0 + c2)
+                    kappa = c1 * c2
+                else:  # about T/4 and 3T/4: M = Phi(T, T/2) Phi(T/2, 0)
+                    c1 = _reflect(r_quarter, Y, Xi, W, G, v, u)
+                    s, e2, k2, ls = _integrate(A0[q], nz0, ent, a[q], b[q], w, 0.5 * Tq, 0.75 * Tq,
+                                               Tq, tol, p, max_steps, X, Xc, tmp, g, kp, trig,
+                                               _SIGN_P, _SIGN_Q, ntup)  # fmt: skip
+                    k_ += k2
+                    if s != _OK:
+                        break
+                    c2 = _reflect(r_quarter, X, Xi, W, G, v, u)
+                    for i in range(n):
+                        for j in range(n):
+                            acc = 0.0
+                            for l2 in range(n):
+                                acc += X[i, l2] * Y[l2, j]
+                            W[i, j] = acc
+                    Y[:, :] = W
+                    e = e * (1.0 + c1) + e2 * (1.0 + c2)
+                    kappa = c1 + c2
+                if kappa * 2.2e-16 <= tol:
+                    X[:, :] = Y
+                    ls = 0.0  # the scale cancels in R X^-1 R X
+                    break
+                md = 0
+            M[q, :, :] = X
+            status[q] = s
+            err[q] = e
+            steps[q] = k_
+            log_scale[q] = ls
+
+
+def _entries(system: TrigPolynomialSystem) -> tuple[NDArray, NDArray, NDArray]:
+    """Entry form: the (i, l) that vary in time at some point, and their Fourier coefficients
+    ``a, b`` of shape (P, E, K) (``A_il(t) = A0_il + sum_k a_k cos(k w t) + b_k sin(k w t)``)."""
+    C, S = system.C, system.S
+    vary = np.any((C != 0) | (S != 0) | ~np.isfinite(C) | ~np.isfinite(S), axis=(0, 1))
+    ent = np.argwhere(vary).astype(np.int64)
+    a = np.ascontiguousarray(np.moveaxis(C[:, :, ent[:, 0], ent[:, 1]], 1, 2))
+    b = np.ascontiguousarray(np.moveaxis(S[:, :, ent[:, 0], ent[:, 1]], 1, 2))
+    return ent.reshape(-1, 2), a, b
 
 
 def _pattern(A: NDArray) -> NDArray:
     """(i, l) of the entries nonzero at some point (or non-finite), as an int64 array."""
     mask = np.any((A != 0) | ~np.isfinite(A), axis=0)
-    return np.argwhere(mask).astype(np.int64)
+    return np.argwhere(mask).astype(np.int64).reshape(-1, 2)
 
 
-def _patterns(M: NDArray) -> tuple[NDArray, NDArray]:
-    """Nonzero patterns of the K matrices of M (P, K, n, n): padded (K, width, 2), counts (K,)."""
-    pats = [_pattern(M[:, k]) for k in range(M.shape[1])]
-    width = max((len(p) for p in pats), default=1)
-    out = np.zeros((M.shape[1], max(width, 1), 2), dtype=np.int64)
-    count = np.zeros(M.shape[1], dtype=np.int64)
-    for k, pat in enumerate(pats):
-        out[k, : len(pat)] = pat
-        count[k] = len(pat)
-    return out, count
+def _reversing_symmetry(system: TrigPolynomialSystem, quarter: bool = False) -> NDArray | None:
+    """A sign matrix R = diag(r) with ``R A(2c - t) R = -A(t)`` for every point, if any.
 
-
-def _reversing_symmetry(system: TrigPolynomialSystem) -> NDArray | None:
-    """A sign matrix R = diag(r) with R A(-t) R = -A(t) for every point, if there is one.
-
-    Under t -> -t the cosine terms are even and the sine terms odd, so the condition is
-    ``R A0 R = -A0``, ``R Ck R = -Ck``, ``R Sk R = Sk`` (checked on the exact zero patterns).
+    ``c = 0`` (default): under t -> -t cosines are even and sines odd, so the condition is
+    ``R A0 R = -A0``, ``R Ck R = -Ck``, ``R Sk R = Sk``. ``c = T/4`` (``quarter``): under
+    t -> T/2 - t, ``cos(k w t)`` gains ``(-1)^k`` and ``sin(k w t)`` gains ``-(-1)^k``, so
+    ``R Ck R = -(-1)^k Ck`` and ``R Sk R = (-1)^k Sk``. Checked on the exact zero patterns.
     """
     n = system.dimension
+    k = np.arange(1, system.harmonics + 1)
+    sign_c = -((-1.0) ** k) if quarter else -np.ones(k.size)
+    sign_s = (-1.0) ** k if quarter else np.ones(k.size)
+    # RR * X = sign * X for every point iff RR = sign on X's nonzero pattern (RR is +-1)
+    nz0 = np.any(system.A0 != 0, axis=0)
+    nzC = np.any(system.C != 0, axis=0)
+    nzS = np.any(system.S != 0, axis=0)
     for bits in range(2 ** (n - 1)):
         r = np.array([1.0] + [(-1.0) ** ((bits >> i) & 1) for i in range(n - 1)])
         RR = r[:, None] * r[None, :]
         if (
-            np.array_equal(RR * system.A0, -system.A0)
-            and np.array_equal(RR * system.C, -system.C)
-            and np.array_equal(RR * system.S, system.S)
+            np.all(RR[nz0] == -1.0)
+            and np.all((RR[None] == sign_c[:, None, None])[nzC])
+            and np.all((RR[None] == sign_s[:, None, None])[nzS])
         ):
             return r
     return None
@@ -345,7 +510,12 @@ def monodromy_trig(
     use_symmetry : bool
         Where a reversing symmetry ``R A(-t) R = -A(t)`` exists (R a sign matrix; e.g. (4.5)
         on circulations started North, the Mathieu equation), integrate over half the
-        period only: ``M = R X(T/2)^-1 R X(T/2)``.
+        period only: ``M = R X(T/2)^-1 R X(T/2)``; where a second one about ``T/4`` exists
+        too (``R' A(T/2 - t) R' = -A(t)``; (4.5) again), over a quarter:
+        ``X(T/2) = R' X(T/4)^-1 R' X(T/4)``. With the one about T/4 alone (the exact form
+        (2.3) on a circulation started North), over [0, T/4] and [T/2, 3T/4]. A point whose
+        reflections would lose more than rtol to roundoff (the Perron root of
+        ``|X^-1| |X|`` times eps) is integrated over the full period.
 
     Returns
     -------
@@ -362,17 +532,23 @@ def monodromy_trig(
     status = np.zeros(P, dtype=np.int8)
     err = np.zeros(P)
     steps = np.zeros(P, dtype=np.int64)
-    nzC, cntC = _patterns(system.C)
-    nzS, cntS = _patterns(system.S)
-    rsign = _reversing_symmetry(system) if use_symmetry else None
-    half = rsign is not None
-    _kernel(system.A0, system.C, system.S, _pattern(system.A0), nzC, nzS, cntC, cntS,
-            np.ones(n) if rsign is None else rsign, half, system.period_s, float(rtol),
-            int(order), int(max_steps), M, status, err, steps)  # fmt: skip
+    log_scale = np.zeros(P)
+    ent, a, b = _entries(system)
+    r_half = _reversing_symmetry(system) if use_symmetry else None
+    r_quarter = _reversing_symmetry(system, quarter=True) if use_symmetry else None
+    mode = {(False, False): 0, (True, False): 1, (True, True): 2, (False, True): 3}[
+        (r_half is not None, r_quarter is not None)
+    ]
+    ones = np.ones(n)
+    _kernel(system.A0, _pattern(system.A0), ent, a, b, system.period_s, mode,
+            ones if r_half is None else r_half, ones if r_quarter is None else r_quarter,
+            float(rtol), int(order), int(max_steps), 16, M, status, err, steps, log_scale, (0,) * n)  # fmt: skip
     err = err + system.truncation * system.period_s
     trace = np.trace(system.A0, axis1=-2, axis2=-1) * system.period_s
-    with np.errstate(invalid="ignore", over="ignore"):
-        liouville = np.abs(np.linalg.det(np.where(np.isfinite(M), M, 0.0)) * np.exp(-trace) - 1)
+    with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+        Mf = np.where(np.isfinite(M), M, 0.0)
+        sign, logdet = np.linalg.slogdet(Mf)
+        liouville = np.abs(sign * np.exp(logdet + n * log_scale - trace) - 1)
     shape = system.batch_shape
     return MonodromyResult(
         M.reshape(*shape, n, n),
@@ -380,4 +556,5 @@ def monodromy_trig(
         err.reshape(shape),
         liouville.reshape(shape),
         int(steps.max(initial=0)),
+        log_scale.reshape(shape),
     )

@@ -59,7 +59,11 @@ def krein_signatures(M: ArrayLike, J: ArrayLike, tol: float = 1e-8) -> tuple[NDA
 
 
 def floquet_verdict(
-    M: ArrayLike, *, tol: float = 1e-8, symplectic_form: ArrayLike | None = None
+    M: ArrayLike,
+    *,
+    tol: float = 1e-8,
+    symplectic_form: ArrayLike | None = None,
+    multipliers: ArrayLike | None = None,
 ) -> NDArray:
     """:class:`FloquetVerdict` codes for a batch of monodromy matrices, shape ``(...)``.
 
@@ -72,14 +76,14 @@ def floquet_verdict(
         multiplier splits like the square root of a perturbation) as coincident.
     symplectic_form : array_like, shape (n, n) or (..., n, n), optional
         J with ``M^T J M = J`` (Hamiltonian systems), for the Krein signatures.
+    multipliers : array_like, shape (..., n), optional
+        The eigenvalues of M, if the caller has them already.
     """
     M = np.asarray(M, dtype=float)
     finite = np.all(np.isfinite(M), axis=(-2, -1))
     Mf = np.where(finite[..., None, None], M, 0.0)
-    if symplectic_form is not None:
-        rho, sig = krein_signatures(Mf, symplectic_form, tol)
-    else:
-        rho, sig = np.linalg.eigvals(Mf), None
+    rho = np.linalg.eigvals(Mf) if multipliers is None else np.asarray(multipliers, complex)
+    rho = np.where(finite[..., None], rho, 0.0)
     mod = np.abs(rho)
     n = rho.shape[-1]
     tol = np.broadcast_to(np.asarray(tol, dtype=float), mod.shape[:-1])
@@ -87,11 +91,20 @@ def floquet_verdict(
     pair = np.abs(rho[..., :, None] - rho[..., None, :]) <= np.sqrt(tol)[..., None, None]
     pair &= on[..., :, None] & on[..., None, :] & ~np.eye(n, dtype=bool)
     multiple = np.any(pair, axis=(-2, -1))
-    if sig is not None:
-        mixed = pair & ((sig[..., :, None] != sig[..., None, :]) | (sig[..., :, None] == 0))
-        definite = ~np.any(mixed, axis=(-2, -1))
-    else:
-        definite = np.zeros(multiple.shape, dtype=bool)
+    definite = np.zeros(multiple.shape, dtype=bool)
+    if symplectic_form is not None and np.any(multiple):
+        # Krein signatures (eigenvectors) only where a multiple multiplier sits on the circle
+        J = np.broadcast_to(np.asarray(symplectic_form, dtype=float), M.shape)
+        rho_m, sig = krein_signatures(Mf[multiple], J[multiple], tol[multiple])
+        # eig and eigvals may order the multipliers differently: pair them up again
+        pair_m = (
+            np.abs(rho_m[..., :, None] - rho_m[..., None, :])
+            <= np.sqrt(tol[multiple])[..., None, None]
+        )
+        on_m = np.abs(np.abs(rho_m) - 1) <= tol[multiple][..., None]
+        pair_m &= on_m[..., :, None] & on_m[..., None, :] & ~np.eye(n, dtype=bool)
+        mixed = pair_m & ((sig[..., :, None] != sig[..., None, :]) | (sig[..., :, None] == 0))
+        definite[multiple] = ~np.any(mixed, axis=(-2, -1))
     V = FloquetVerdict
     out = np.where(definite, V.NEUTRAL_KREIN_DEFINITE.code, V.UNDECIDED.code).astype(np.int8)
     out = np.where(~multiple, V.NEUTRAL_SIMPLE.code, out)
