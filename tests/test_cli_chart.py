@@ -24,7 +24,7 @@ def _chart(*args: str):
 
 
 def _load(path) -> xr.Dataset:
-    with xr.open_dataset(path, engine="scipy", mask_and_scale=False) as ds:
+    with xr.open_dataset(path, engine="netcdf4", mask_and_scale=False) as ds:
         return ds.load()
 
 

@@ -633,3 +633,62 @@ def test_plot_stability_chart_with_a_failed_point(tongue):
         assert matplotlib.colors.to_hex(rgba) == VERDICT_COLOURS["FAILED"]
     finally:
         plt.close(fig)
+
+
+def test_lazy_assembly_is_the_eager_dataset_and_streams_to_netcdf4(tongue, tmp_path):
+    """``assemble(lazy=True)`` reads the same chunk files into dask arrays: identical data,
+    and ``write_netcdf`` writes it (NetCDF-4) with every variable and attribute intact."""
+    chart, work, ds = tongue
+    lazy = chart_mod.assemble(chart, work, lazy=True)
+    assert lazy["A1"].chunks is not None  # dask-backed, nothing read yet
+    _assert_same_data(lazy.compute(), ds)
+    path = tmp_path / "chart.nc"
+    chart_mod.write_netcdf(lazy, path)
+    with xr.open_dataset(path, engine="netcdf4", mask_and_scale=False) as back:
+        for name in ds.data_vars:
+            assert back[name].dtype == ds[name].dtype, name
+            assert np.array_equal(back[name].values, ds[name].values, equal_nan=True), name
+        assert back.attrs["chart_key"] == ds.attrs["chart_key"]
+
+
+def _streamed_peak(tmp_path, n: int) -> tuple[int, int]:
+    """tracemalloc peak of writing an n x n chart of synthetic chunk files, and the size
+    its eager Dataset would have."""
+    import tracemalloc
+
+    chart = TwoRotorChart(
+        Axis.parse(f"speed=0kn:40kn:{n}", "--x"),
+        Axis.parse(f"circulation-period=1min:20min:{n}", "--y"),
+        chunk_size=16_384,
+    )
+    work = tmp_path / f"parts{n}"
+    chart_mod._prepare_workdir(chart, work)
+    rng = np.random.default_rng(0)
+    for k, (a, b) in enumerate(chart.chunks()):
+        chunk = {m: rng.uniform(-3, 3, b - a).astype(t) for m, t in FIELDS.items()}
+        chart_mod._save(chart_mod._chunk_path(work, k), chunk)
+    tracemalloc.start()
+    try:
+        ds = chart_mod.assemble(chart, work, lazy=True)
+        chart_mod.write_netcdf(ds, tmp_path / f"c{n}.nc")
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    with xr.open_dataset(tmp_path / f"c{n}.nc", engine="netcdf4") as back:
+        assert back["A1"].shape == chart.shape
+        assert np.array_equal(back["A1"].values, ds["A1"].values)
+    per_point = sum(np.dtype(t).itemsize for t in FIELDS.values()) + 4 * 8  # + derived
+    return peak, per_point * chart.n_points
+
+
+def test_writing_a_chart_holds_a_few_chunks_not_the_chart(tmp_path, monkeypatch):
+    """Memory is bounded by the chunk size, not by the chart size: streaming a 4x larger
+    chart (synthetic chunk files; slabs shrunk to one chunk so that both charts are many
+    slabs) to NetCDF does not raise the allocation peak (tracemalloc) in proportion; the
+    eager Dataset would grow 4x."""
+    monkeypatch.setattr(chart_mod, "_SLAB_POINTS", 16_384)
+    small, eager_small = _streamed_peak(tmp_path, 390)
+    large, eager_large = _streamed_peak(tmp_path, 780)
+    assert eager_large > 3.9 * eager_small
+    assert large < 1.6 * small, (small, large)
+    assert large < 0.5 * eager_large, (large, eager_large)

@@ -64,6 +64,7 @@ def chart_two_rotor(
     import numpy as np
 
     from gyrodyn.sweep import DEFAULTS, PARAMETERS, Axis, TwoRotorChart, run_chart
+    from gyrodyn.sweep.chart import write_netcdf
     from gyrodyn.units import parse_quantity
 
     client = cluster = None
@@ -116,7 +117,7 @@ def chart_two_rotor(
             with bar:
                 task = bar.add_task("chunks", total=len(chart.chunks()))
                 ds = run_chart(
-                    chart, work, client=client,
+                    chart, work, client=client, lazy=True,
                     progress=lambda d, n: bar.update(task, completed=d),
                 )  # fmt: skip
     except InputError as exc:
@@ -126,8 +127,11 @@ def chart_two_rotor(
             client.close()
         if cluster is not None:
             cluster.close()
+    import xarray as xr
+
     out.parent.mkdir(parents=True, exist_ok=True)
-    ds.to_netcdf(out, engine="scipy")
+    write_netcdf(ds, out)  # streamed from the chunk files: memory bounded by the chunk size
+    ds = xr.open_dataset(out, engine="netcdf4", mask_and_scale=False)
     files = [str(out)]
     if png or svg:
         import matplotlib

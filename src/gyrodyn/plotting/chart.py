@@ -27,6 +27,11 @@ _LABELS = {
 }
 
 
+def _uniform(v: np.ndarray) -> bool:
+    d = np.diff(np.asarray(v, dtype=float))
+    return d.size > 0 and bool(np.allclose(d, d[0], rtol=1e-9, atol=0))
+
+
 def plot_stability_chart(ds, *, mark: tuple[float, float] | None = None, title: str | None = None):
     """Verdict regions, boundary contours of (3.8) and an operating point.
 
@@ -52,7 +57,13 @@ def plot_stability_chart(ds, *, mark: tuple[float, float] | None = None, title: 
     fig, ax = plt.subplots(figsize=(7.5, 5.5), constrained_layout=True)
     # a NetCDF reader may have turned the missing value (-1, failed) into NaN
     verdict = np.nan_to_num(np.asarray(ds["verdict"].values, dtype=float), nan=-1.0)
-    ax.pcolormesh(x, y, verdict, cmap=cmap, norm=norm, shading="nearest")
+    if verdict.size > 512 * 512 and _uniform(x) and _uniform(y):
+        # a raster: a mesh of millions of quads costs gigabytes in the renderer
+        dx, dy = (x[1] - x[0]) / 2, (y[1] - y[0]) / 2
+        ax.imshow(verdict, cmap=cmap, norm=norm, origin="lower", aspect="auto",
+                  interpolation="nearest", extent=(x[0] - dx, x[-1] + dx, y[0] - dy, y[-1] + dy))  # fmt: skip
+    else:
+        ax.pcolormesh(x, y, verdict, cmap=cmap, norm=norm, shading="nearest")
     styles = {"margin_krein": "-", "margin_plus_one": "--", "margin_minus_one": ":"}
     for var, ls in styles.items():
         values = np.ma.masked_invalid(ds[var].values)

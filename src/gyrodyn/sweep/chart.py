@@ -35,7 +35,15 @@ from gyrodyn.stability.solve import solve_floquet
 from gyrodyn.stability.verdict import FloquetVerdict
 from gyrodyn.sweep.grid import PARAMETERS, Axis
 
-__all__ = ["DEFAULTS", "TwoRotorChart", "evaluate_chunk", "evaluate_points", "run_chart"]
+__all__ = [
+    "DEFAULTS",
+    "TwoRotorChart",
+    "assemble",
+    "evaluate_chunk",
+    "evaluate_points",
+    "run_chart",
+    "write_netcdf",
+]
 
 #: Fixed values (SI) for the parameters a chart does not vary: Koshlyakov 1959, sect. 4.
 DEFAULTS = {
@@ -238,8 +246,9 @@ def run_chart(
     *,
     client=None,
     progress: Callable[[int, int], None] | None = None,
+    lazy: bool = False,
 ):
-    """Compute (or resume) a chart; returns an ``xarray.Dataset``.
+    """Compute (or resume) a chart; returns an ``xarray.Dataset`` (see :func:`assemble`).
 
     Parameters
     ----------
@@ -277,19 +286,76 @@ def run_chart(
             done += 1
             if progress:
                 progress(done, len(chunks))
-    return assemble(chart, workdir)
+    return assemble(chart, workdir, lazy=lazy)
 
 
-def assemble(chart: TwoRotorChart, workdir: str | Path):
-    """The chart as an ``xarray.Dataset`` from its chunk files."""
+_SLAB_POINTS = 1 << 18
+
+
+def assemble(chart: TwoRotorChart, workdir: str | Path, *, lazy: bool = False):
+    """The chart as an ``xarray.Dataset`` from its chunk files.
+
+    ``lazy=True``: the variables are dask arrays that read the chunk files when computed, so
+    that writing the Dataset (``to_netcdf(..., engine="netcdf4")``) streams it chunk by chunk
+    and memory stays bounded by the chunk size, not by the chart size.
+    """
     workdir = Path(workdir)
-    flat = {k: np.empty(chart.n_points, dtype=t) for k, t in FIELDS.items()}
-    for k, (a, b) in enumerate(chart.chunks()):
+    if not lazy:
+        flat = {k: np.empty(chart.n_points, dtype=t) for k, t in FIELDS.items()}
+        for k, (a, b) in enumerate(chart.chunks()):
+            with np.load(_chunk_path(workdir, k)) as data:
+                for name in FIELDS:
+                    flat[name][a:b] = data[name]
+        ny, nx = chart.shape
+        return _dataset(chart, {k: v.reshape(ny, nx) for k, v in flat.items()})
+    import dask
+    import dask.array as da
+
+    ny, nx = chart.shape
+    # slabs of whole rows, of at least a chunk: few, large writes; memory per slab is fixed
+    rows = max(1, max(chart.chunk_size, _SLAB_POINTS) // nx)
+    slabs = []
+    for r0 in range(0, ny, rows):
+        r1 = min(r0 + rows, ny)
+        slab = dask.delayed(_read_rows, pure=True)(chart, workdir, r0, r1)
+        slabs.append((slab, r1 - r0))
+    grid = {
+        name: da.concatenate(
+            [da.from_delayed(dask.delayed(_field)(slab, name), (m, nx), dtype) for slab, m in slabs]
+        )
+        for name, dtype in FIELDS.items()
+    }
+    return _dataset(chart, grid)
+
+
+def _read_rows(chart: TwoRotorChart, workdir: Path, r0: int, r1: int) -> dict[str, np.ndarray]:
+    """Rows ``r0..r1-1`` of every field, from the chunk files that overlap them."""
+    nx = chart.shape[1]
+    a, b = r0 * nx, r1 * nx
+    out = {name: np.empty(b - a, dtype=t) for name, t in FIELDS.items()}
+    c = chart.chunk_size
+    for k in range(a // c, (b - 1) // c + 1):
+        lo, hi = k * c, min((k + 1) * c, chart.n_points)
+        s0, s1 = max(lo, a), min(hi, b)
         with np.load(_chunk_path(workdir, k)) as data:
             for name in FIELDS:
-                flat[name][a:b] = data[name]
-    ny, nx = chart.shape
-    return _dataset(chart, {k: v.reshape(ny, nx) for k, v in flat.items()})
+                out[name][s0 - a : s1 - a] = data[name][s0 - lo : s1 - lo]
+    return {name: v.reshape(r1 - r0, nx) for name, v in out.items()}
+
+
+def _field(slab: dict[str, np.ndarray], name: str) -> np.ndarray:
+    return slab[name]
+
+
+def write_netcdf(ds, path: str | Path) -> None:
+    """Write a chart Dataset to NetCDF-4, computing dask-backed variables block by block."""
+    import dask
+
+    path = Path(path)
+    tmp = path.with_name(path.name + ".tmp")
+    with dask.config.set(scheduler="synchronous"):  # one block in memory at a time
+        ds.to_netcdf(tmp, engine="netcdf4")
+    os.replace(tmp, path)
 
 
 def _dataset(chart: TwoRotorChart, grid: dict[str, np.ndarray]):
@@ -299,8 +365,17 @@ def _dataset(chart: TwoRotorChart, grid: dict[str, np.ndarray]):
     ny, nx = chart.shape
     flat = {k: v.reshape(-1) for k, v in grid.items()}
     dims = ("y", "x")
-    krein, plus, minus = boundary_margins(flat["A1"], flat["A2"])
-    distance = boundary_distance(flat["A1"], flat["A2"])
+    if hasattr(grid["A1"], "map_blocks"):  # dask: derived fields block by block
+        A1, A2 = grid["A1"], grid["A2"]
+        krein, plus, minus = (
+            A1.map_blocks(lambda a, b, i=i: boundary_margins(a, b)[i], A2, dtype=float)
+            for i in range(3)
+        )
+        distance = A1.map_blocks(boundary_distance, A2, dtype=float)
+        flat = grid  # (ny, nx) already; reshape below is then the identity
+    else:
+        krein, plus, minus = boundary_margins(flat["A1"], flat["A2"])
+        distance = boundary_distance(flat["A1"], flat["A2"])
     verdict_names = [v.name for v in ReciprocalVerdict]
     data_vars = {
         "A1": (dims, flat["A1"].reshape(ny, nx), {"long_name": "Lyapunov's A1 (3.9)"}),
