@@ -15,7 +15,7 @@ import time
 
 import numpy as np
 
-from bench_chart import loop, subset  # same directory: run as a script
+from bench_chart import loop, simplified_points  # same directory: run as a script
 from gyrodyn.constants import EARTH
 from gyrodyn.models.two_rotor_gyrocompass import HighLatitudeCompass
 from gyrodyn.stability import monodromy
@@ -49,7 +49,7 @@ def main() -> None:
 
     k = args.baseline_points
     t0 = time.perf_counter()
-    ref = loop(subset(hl, k), 1e-10, 1e-13)  # the same per-point DOP853 loop as bench_chart
+    ref = loop(simplified_points(hl, k), 1e-10, 1e-13)  # the per-point loop of bench_chart
     t_loop = time.perf_counter() - t0
     err = np.max(np.abs(np.array(ref) - res.matrix[:k])) / np.max(np.abs(res.matrix[:k]))
 

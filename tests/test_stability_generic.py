@@ -436,6 +436,41 @@ def test_reciprocal_multipliers_on_circle_exactly_in_region():
     np.testing.assert_allclose(np.abs(rho), 1.0, rtol=0, atol=1e-14)
 
 
+def test_reciprocal_multipliers_keep_the_small_ones_accurate():
+    """A violently unstable quadruple rho = 1e6 e^{+-i}, 1e-6 e^{+-i}: the small pair comes
+    from the product of the roots, so it keeps full relative accuracy (a difference of two
+    O(1e6) numbers would leave none of it)."""
+    r = 1e6 * np.exp(1j * np.array([1.0, -1.0]))
+    rho = np.concatenate([r, 1 / r])
+    c = np.poly(rho).real  # 1, A1, A2, A1, 1
+    out = reciprocal_multipliers(c[1], c[2])
+    for want in rho:
+        assert np.min(np.abs(out - want) / np.abs(want)) < 1e-9
+
+
+def test_solve_floquet_multipliers_are_the_eigenvalues_of_M():
+    """Koshlyakov 1959, (4.5): the multipliers solve_floquet reads from A1, A2 (reciprocal
+    equation) are the eigenvalues of the monodromy matrix, to the integration error, on
+    stable and unstable points alike."""
+    from gyrodyn.models.two_rotor_gyrocompass import HighLatitudeCompass
+    from gyrodyn.stability.solve import solve_floquet
+
+    rng = np.random.default_rng(RNG_SEED + 11)
+    hl = HighLatitudeCompass(
+        math.radians(80.0), 7.292115e-5, 0.15376e-5, 2.1e-5,
+        rng.uniform(0.0, 0.6, 60), 2 * np.pi / rng.uniform(60.0, 1200.0, 60),
+    )  # fmt: skip
+    sol = solve_floquet(hl.system(), rtol=1e-12)
+    assert np.any(sol.A1 ** 2 > 0) and len(set(sol.verdict.tolist())) > 1
+    eig = np.linalg.eigvals(sol.monodromy.matrix)
+    scale = np.max(np.abs(eig), axis=-1)
+    for r, e, s in zip(sol.multipliers, eig, scale, strict=True):
+        d = np.abs(r[:, None] - e[None, :])
+        # simple multipliers move by (error of M ~1e-12) / (their gap, > 1e-4 here)
+        assert np.max(np.min(d, axis=1)) < 1e-8 * s
+        assert np.max(np.min(d, axis=0)) < 1e-8 * s
+
+
 # --- biquadratic closed form ---------------------------------------------------------------------
 
 NU2 = 0.15376e-5

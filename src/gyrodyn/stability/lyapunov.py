@@ -212,14 +212,25 @@ def reciprocal_multipliers(A1: ArrayLike, A2: ArrayLike) -> NDArray:
     """The four roots of ``rho^4 + A1 rho^3 + A2 rho^2 + A1 rho + 1``, shape ``(..., 4)``.
 
     Solved through ``sigma = rho + 1/rho``, which keeps roots on the unit circle exactly
-    there (|rho| = 1 to rounding) where (3.8) holds.
+    there (|rho| = 1 to rounding) where (3.8) holds. Each quadratic's smaller root is taken
+    from the product of its roots (``sigma1 sigma2 = A2 - 2``, ``rho rho' = 1``), not from a
+    difference, so that the small multipliers of a violently unstable point keep their
+    relative accuracy.
     """
     A1, A2 = np.broadcast_arrays(np.asarray(A1, dtype=complex), np.asarray(A2, dtype=complex))
-    sq = np.sqrt(A1**2 - 4 * (A2 - 2))
-    roots = []
-    for s in ((-A1 + sq) / 2, (-A1 - sq) / 2):
-        w = np.sqrt(s**2 / 4 - 1)
-        roots += [s / 2 + w, s / 2 - w]
+
+    def big_root(b, d):  # the larger root of x^2 - b x + c with discriminant d
+        sq = np.sqrt(d)
+        flip = (b.real * sq.real + b.imag * sq.imag) < 0
+        return (b + np.where(flip, -sq, sq)) / 2
+
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s1 = big_root(-A1, A1**2 - 4 * (A2 - 2))
+        s2 = np.where(s1 != 0, (A2 - 2) / s1, -A1 - s1)
+        roots = []
+        for sig in (s1, s2):
+            r = big_root(sig, sig**2 - 4)
+            roots += [r, 1 / r]
     return np.stack(roots, axis=-1)
 
 

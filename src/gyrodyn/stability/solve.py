@@ -14,6 +14,7 @@ from gyrodyn.stability.lyapunov import (
     boundary_distance,
     classify_reciprocal,
     reciprocal_invariants,
+    reciprocal_multipliers,
     reciprocity_residual,
     symplecticity_residual,
     verdicts,
@@ -165,7 +166,13 @@ def solve_floquet(
     # A1 is a sum of 4 entries, A2 of 12 products: scale the relative error accordingly
     uncertainty = 12 * np.maximum(res.error_estimate, 1e-15) * np.maximum(norm, 1.0) ** 2
     verdict = classify_reciprocal(A1, A2, uncertainty)
-    mult = np.linalg.eigvals(np.where(np.isfinite(M), M, 0.0))
+    if system.symplectic_form is not None:
+        # M is symplectic: its multipliers are the roots of the reciprocal equation (3.8 ff.)
+        # in A1, A2, with exact reciprocal pairs (and 4x cheaper than a general eigensolver)
+        mult = reciprocal_multipliers(A1, A2)
+        mult = np.where(np.all(np.isfinite(M), axis=(-2, -1))[..., None], mult, np.nan)
+    else:
+        mult = np.linalg.eigvals(np.where(np.isfinite(M), M, 0.0))
     order = np.argsort(-np.abs(mult), axis=-1)
     mult = np.take_along_axis(mult, order, axis=-1)
     period = np.broadcast_to(np.asarray(system.period_s, dtype=float), A1.shape)
