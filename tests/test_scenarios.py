@@ -440,3 +440,21 @@ def test_circulation_batch_with_time_array():
     assert v_n.shape == v_e.shape == (7, 3)
     np.testing.assert_allclose(v_n, speed * np.cos(W * t), rtol=0, atol=1e-12 * 25.0)
     np.testing.assert_allclose(v_e, -speed * np.sin(W * t), rtol=0, atol=1e-12 * 25.0)
+
+
+def test_sampled_speed_maxima_handle_straight_courses_in_a_batch():
+    """The sampling ``Maneuver.speed_maxima`` (base class) on a batch mixing a turn and a
+    straight course (infinite period) agrees with the closed form of ``SteadyTurn``."""
+    import math
+
+    import numpy as np
+
+    from gyrodyn.scenarios.ship import Maneuver, SteadyTurn
+
+    turn = SteadyTurn(math.radians(60.0), [10.0, 10.0, 5.0], [0.0, 0.3, 1.0],
+                      [-2 * np.pi / 600, 0.0, 0.0])  # fmt: skip
+    v_s, V_s = Maneuver.speed_maxima(turn, samples=4096)
+    v_c, V_c = turn.speed_maxima()
+    np.testing.assert_allclose(v_s, v_c, rtol=1e-15)
+    # the maximum of a sampled cosine is low by at most (2 pi / 4096)^2 / 2 relative
+    assert np.all(V_c - V_s >= 0) and np.all(V_c - V_s <= 1.2e-6 * V_c)

@@ -461,7 +461,7 @@ def test_solve_floquet_multipliers_are_the_eigenvalues_of_M():
         rng.uniform(0.0, 0.6, 60), 2 * np.pi / rng.uniform(60.0, 1200.0, 60),
     )  # fmt: skip
     sol = solve_floquet(hl.system(), rtol=1e-12)
-    assert np.any(sol.A1 ** 2 > 0) and len(set(sol.verdict.tolist())) > 1
+    assert np.any(sol.A1**2 > 0) and len(set(sol.verdict.tolist())) > 1
     eig = np.linalg.eigvals(sol.monodromy.matrix)
     scale = np.max(np.abs(eig), axis=-1)
     for r, e, s in zip(sol.multipliers, eig, scale, strict=True):

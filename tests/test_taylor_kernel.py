@@ -131,7 +131,9 @@ def test_quarter_only_reflection_of_the_exact_form():
     assert np.max(rel_diff(sym.matrix, full.matrix)) < 1e-10
     auto = floquet_monodromy(sys)
     assert auto.log_scale is not None  # the Taylor path (the RK engine leaves it None)
-    assert np.array_equal(auto.matrix, monodromy_trig(trig, rtol=1e-10).matrix)
+    # "auto" stops at the first probe that resolves A(t) (32 harmonics here): that fit, too,
+    # is exact to roundoff, so the result is the 64-harmonic one to the integration error
+    assert np.max(rel_diff(auto.matrix, monodromy_trig(trig, rtol=1e-10).matrix)) < 1e-9
     for i in (0, 2, 4):
         one = exact_form(speeds[i], periods[i])
         ref = scipy_monodromy(one.matrix, periods[i])
@@ -335,11 +337,12 @@ def rotations(a, b):
 
 def test_verdict_with_given_multipliers():
     """floquet_verdict with the caller's multipliers (as solve_floquet passes them, sorted by
-    modulus, or in any order) gives the codes it computes itself, on (4.5) monodromy matrices
-    (Koshlyakov 1959: stable and unstable points) and constructed symplectic ones (J of (4.5)):
-    the identity (quadruple 1, indefinite: undecided), rot(a) (+) rot(-a) (double e^{+-ia} of
-    one Krein sign: definite), rot(a) (+) rot(a) (mixed signs: undecided) and 0.9 rot(a) (+)
-    rot(b) (inside the circle). All five verdicts occur."""
+    modulus, or in any order: the Krein signatures come from eig in its own order) gives the
+    codes it computes itself, on (4.5) monodromy matrices (Koshlyakov 1959: stable and unstable
+    points) and constructed symplectic ones (J of (4.5)): the identity (quadruple 1,
+    indefinite: undecided), rot(a) (+) rot(-a) (double e^{+-ia} of one Krein sign: definite),
+    rot(a) (+) rot(a) (mixed signs: undecided) and 0.9 rot(a) (+) rot(b) (inside the circle).
+    All five verdicts occur."""
     J = symplectic_form_tuned(LAT80)
     res = floquet_monodromy(koshlyakov_points(16).system(), rtol=1e-12)
     built = np.stack(
@@ -360,7 +363,8 @@ def test_verdict_with_given_multipliers():
     assert set(want.tolist()) == {v.code for v in V}
     rho = np.linalg.eigvals(M)
     by_modulus = np.take_along_axis(rho, np.argsort(-np.abs(rho), axis=-1), axis=-1)
-    for mult in (rho, by_modulus, rho[..., ::-1]):
+    shuffled = np.random.default_rng(1).permuted(rho, axis=-1)
+    for mult in (rho, by_modulus, rho[..., ::-1], rho[..., [0, 2, 1, 3]], shuffled):
         got = floquet_verdict(M, tol=tol, symplectic_form=J, multipliers=mult)
         assert np.array_equal(got, want)
 
@@ -392,3 +396,16 @@ def test_nonfinite_coefficients_at_one_point(where):
     else:
         assert np.max(rel_diff(res.matrix[keep], good.matrix[keep])) < 1e-12
     assert np.max(res.liouville_residual[keep]) < 1e-10
+
+
+def test_exact_form_stays_on_the_taylor_path_at_tight_tolerance():
+    """The off-grid probes of a resolved Fourier fit miss by roundoff only; that is not taken
+    for truncation, so the exact form (2.3) goes through the Taylor path at rtol 1e-12 too
+    (and agrees with SciPy's DOP853 at 1e-13)."""
+    speeds, periods = np.array([20 * KNOT, 40 * KNOT]), np.array([300.0, 900.0])
+    sys = exact_form(speeds, periods)
+    res = floquet_monodromy(sys, rtol=1e-12)
+    assert res.log_scale is not None  # Taylor (the RK engine leaves it None)
+    for i in range(2):
+        ref = scipy_monodromy(exact_form(speeds[i], periods[i]).matrix, periods[i])
+        assert rel_diff(res.matrix[i], ref) < 1e-10

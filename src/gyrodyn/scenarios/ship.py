@@ -140,9 +140,12 @@ class Maneuver(ABC):
         history does not repeat); subclasses with a closed form override this.
         """
         period = self.period_s
-        if period is None or np.any(~np.isfinite(np.asarray(period))):
-            period = np.asarray(getattr(self, "duration_s", 0.0), dtype=float)
-        period = np.asarray(period, dtype=float)
+        # a history that does not repeat: its legs' duration; constant velocity: any span
+        span = float(getattr(self, "duration_s", 1.0)) or 1.0
+        period = np.broadcast_to(
+            np.asarray(span if period is None else period, dtype=float), self.batch_shape
+        )
+        period = np.where(np.isfinite(period), period, span)
         t = np.linspace(0.0, 1.0, samples + 1)[:-1].reshape((-1,) + (1,) * period.ndim) * period
         v_n, v_e = self.velocity(t)
         east = self.earth.equatorial_speed_m_s * np.cos(self.latitude0_rad) + v_e

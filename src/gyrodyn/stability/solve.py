@@ -40,7 +40,7 @@ def floquet_monodromy(
     ``method="taylor"``: the structured fast path (:mod:`gyrodyn.stability.taylor`) on the
     Fourier form of A(t); refused if A(t) is not a trigonometric polynomial (to rtol) with at
     most 64 harmonics. ``"auto"``: Taylor when A(t) is resolved by ``AUTO_MAX_HARMONICS``,
-    or else by ``MAX_HARMONICS`` harmonics, else the batched Runge-Kutta engine
+    32 or ``MAX_HARMONICS`` harmonics (probed in turn), else the batched Runge-Kutta engine
     (:func:`monodromy`). Any other value is
     passed to :func:`monodromy` (``"dop54"``...).
     """
@@ -51,7 +51,7 @@ def floquet_monodromy(
         return monodromy_trig(trig, rtol=rtol)
     if method in ("auto", "taylor"):
         # a cheap probe first; analytic A(t) (e.g. the exact form (2.3)) need more harmonics
-        for K in (AUTO_MAX_HARMONICS, MAX_HARMONICS):
+        for K in (AUTO_MAX_HARMONICS, 32, MAX_HARMONICS):
             trig = TrigPolynomialSystem.from_function(
                 system.matrix, system.period_s, max_harmonics=K
             )

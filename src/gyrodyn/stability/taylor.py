@@ -116,11 +116,15 @@ class TrigPolynomialSystem:
             raise InputError("max_harmonics", f"got {max_harmonics!r}", "an integer 1..256")
         T = np.asarray(period_s, dtype=float)
         N = 2 * max_harmonics + 2
-        samples = np.stack([np.asarray(A(T * (j / N)), dtype=float) for j in range(N)], axis=-3)
-        n = samples.shape[-1]
-        if samples.shape[-2:] != (n, n):
-            raise InputError("A(t)", f"returned shape {samples.shape[:-3] + samples.shape[-2:]}",
-                             "(..., n, n)")  # fmt: skip
+        first = np.asarray(A(T * 0.0), dtype=float)
+        n = first.shape[-1]
+        if first.ndim < 2 or first.shape[-2:] != (n, n):
+            raise InputError("A(t)", f"returned shape {first.shape}", "(..., n, n)")
+        batch = np.broadcast_shapes(first.shape[:-2], T.shape)
+        samples = np.empty((*batch, N, n, n))  # filled in place: no list of N copies
+        samples[..., 0, :, :] = first
+        for j in range(1, N):
+            samples[..., j, :, :] = A(T * (j / N))
         if N <= 16:  # a direct DFT is cheaper than the FFT's overhead for a few samples
             angle = 2 * np.pi * np.outer(np.arange(N // 2 + 1), np.arange(N)) / N
             coef = np.einsum("kj,...jil->...kil", np.exp(-1j * angle), samples) / N
@@ -144,11 +148,14 @@ class TrigPolynomialSystem:
         tail = np.max(np.abs(coef[..., K + 1 :, :, :]), axis=(-3, -2, -1)) * 2
         tail = np.where(tail <= tol * scale, 0.0, tail)
         trunc = np.array(np.broadcast_to(tail, out.batch_shape).reshape(-1))
+        # a probe that misses by less than tol times the point's largest entry is roundoff
+        level = tol * np.broadcast_to(np.max(np.abs(samples), axis=(-3, -2, -1)), out.batch_shape)
+        level = level.reshape(-1)
         for frac in (0.1234567, 0.5678901, 0.9012345):
             t = T * frac
             miss = np.abs(np.asarray(A(t), dtype=float) - out.matrix(t))
             miss = np.broadcast_to(np.max(miss, axis=(-2, -1)), out.batch_shape).reshape(-1)
-            trunc = np.maximum(trunc, miss)
+            trunc = np.maximum(trunc, np.where(miss <= level, 0.0, miss))
         return cls(out.A0, out.C, out.S, out.period_s, out.batch_shape, trunc)
 
     @property
