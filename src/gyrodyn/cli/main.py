@@ -55,7 +55,10 @@ def reproduce(
     ] = "all",
     as_json: JsonFlag = False,
     out: Annotated[
-        Path | None, typer.Option("--out", help="Directory for results.json (created if missing).")
+        Path | None,
+        typer.Option(
+            "--out", help="Directory for results.json and index.html (created if missing)."
+        ),
     ] = None,
 ) -> None:
     """Reproduce every published number of the seed papers, side by side with ours."""
@@ -71,6 +74,9 @@ def reproduce(
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         (out / "results.json").write_text(json.dumps(results, indent=2, allow_nan=False))
+        from gyrodyn.report.html import reproduction_page
+
+        (out / "index.html").write_text(reproduction_page(results), encoding="utf-8")
     if as_json:
         typer.echo(json.dumps(payload, indent=2, allow_nan=False))
     else:
@@ -87,7 +93,7 @@ def reproduce(
                     "[bold]Printed vs physical parameters:[/] " + r["discrepancy"]["explanation"]
                 )
         if out is not None:
-            console.print(f"results written to {out / 'results.json'}")
+            console.print(f"results written to {out / 'results.json'} and {out / 'index.html'}")
     failed = [c["name"] for r in results.values() for c in r["checks"] if not c["ok"]]
     if failed:
         Console(stderr=True).print(f"[red]{len(failed)} check(s) failed:[/] " + "; ".join(failed))
