@@ -10,6 +10,8 @@ from __future__ import annotations
 import datetime
 from html import escape
 
+from gyrodyn.report.text import _fmt
+
 __all__ = ["STATEMENTS", "reproduction_page"]
 
 #: The problem each seed paper solves, in two sentences, for the page's readers.
@@ -47,15 +49,8 @@ figure { display: inline-block; margin: 1rem 1rem 0 0; } figcaption { font-size:
 """
 
 
-def _cell(value, limit: int = 240) -> str:
-    if value is None:
-        return "-"
-    if isinstance(value, bool):
-        return "yes" if value else "no"
-    if isinstance(value, float):
-        return f"{value:.10g}"
-    text = " ".join(str(value).split())
-    return escape(text if len(text) <= limit else text[: limit - 3] + "...")
+def _cell(value) -> str:
+    return escape(_fmt(value, limit=240, digits=10))
 
 
 def _checks_table(checks: list[dict]) -> str:

@@ -5,14 +5,14 @@ from __future__ import annotations
 from rich.table import Table
 
 
-def _fmt(value, limit: int = 160) -> str:
+def _fmt(value, limit: int = 160, digits: int = 7) -> str:
     """Short text for a table cell; long symbolic expressions are cut (JSON keeps them whole)."""
     if value is None:
         return "-"
     if isinstance(value, bool):
         return "yes" if value else "no"
     if isinstance(value, float):
-        return f"{value:.7g}"
+        return f"{value:.{digits}g}"
     text = " ".join(str(value).split())
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
