@@ -17,7 +17,8 @@ class _Page(HTMLParser):
 
     def __init__(self):
         super().__init__()
-        self.rows, self.sections, self.external = [], [], []
+        self.rows, self.sections, self.external, self.local = [], [], [], []
+        self.images = []
         self._row = None
         self._cell = None
 
@@ -25,8 +26,16 @@ class _Page(HTMLParser):
         attrs = dict(attrs)
         for key in ("src", "href"):
             ref = attrs.get(key) or ""
-            if ref and not ref.startswith("#"):
+            if not ref or ref.startswith(("#", "data:")):
+                continue
+            # a relative link to a file beside the page (the data behind a figure) is local;
+            # anything with a scheme, or rooted, would need more than the directory
+            if ":" in ref or ref.startswith("/"):
                 self.external.append(ref)
+            else:
+                self.local.append(ref)
+        if tag == "img":
+            self.images.append(attrs.get("src") or "")
         if tag == "section":
             self.sections.append(attrs.get("id"))
         if tag == "tr" and attrs.get("class") == "check":
@@ -96,3 +105,6 @@ def test_reproduce_out_writes_the_page_of_every_check(tmp_path):
         assert row[1] == ch["equation"]
         assert row[5] == ("ok" if ch["ok"] else "FAIL")
     assert page.external == []
+    # every figure is embedded, every data file it links to is there
+    assert page.images and all(src.startswith("data:image/svg+xml;base64,") for src in page.images)
+    assert page.local and all((tmp_path / ref).is_file() for ref in page.local)

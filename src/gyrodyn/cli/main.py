@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import sys
+import time
 import warnings
 from pathlib import Path
 from typing import Annotated
@@ -57,9 +58,17 @@ def reproduce(
     out: Annotated[
         Path | None,
         typer.Option(
-            "--out", help="Directory for results.json and index.html (created if missing)."
+            "--out",
+            help="Directory for results.json, index.html and the figures' data (created if "
+            "missing).",
         ),
     ] = None,
+    figures: Annotated[
+        bool,
+        typer.Option(
+            "--figures/--no-figures", help="With --out: compute and draw each paper's figures."
+        ),
+    ] = True,
 ) -> None:
     """Reproduce every published number of the seed papers, side by side with ours."""
     from gyrodyn.report.text import reproduction_table, truncation_table
@@ -69,14 +78,28 @@ def reproduce(
     unknown = [n for n in names if n not in PAPERS]
     if unknown:
         fail(InputError("PAPER", f"unknown paper {unknown[0]!r}", "all, " + ", ".join(PAPERS)))
+    t_start = time.perf_counter()
     results = {n: PAPERS[n]() for n in names}
     payload = results[names[0]] if len(names) == 1 else {"papers": results}
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         (out / "results.json").write_text(json.dumps(results, indent=2, allow_nan=False))
+        from gyrodyn.report.figures import render_figures
         from gyrodyn.report.html import reproduction_page
+        from gyrodyn.reproduce import FIGURES
 
-        (out / "index.html").write_text(reproduction_page(results), encoding="utf-8")
+        drawn = {n: render_figures(n, FIGURES[n], out) for n in names} if figures else {}
+        (out / "index.html").write_text(reproduction_page(results, drawn), encoding="utf-8")
+        manifest = {
+            "papers": names,
+            "seconds": round(time.perf_counter() - t_start, 3),
+            "figures": {
+                n: [{"key": f.key, "files": list(f.files), "seconds": round(f.seconds, 3)}
+                    for f in fs]
+                for n, fs in drawn.items()
+            },
+        }  # fmt: skip
+        (out / "manifest.json").write_text(json.dumps(manifest, indent=2))
     if as_json:
         typer.echo(json.dumps(payload, indent=2, allow_nan=False))
     else:
@@ -93,7 +116,10 @@ def reproduce(
                     "[bold]Printed vs physical parameters:[/] " + r["discrepancy"]["explanation"]
                 )
         if out is not None:
-            console.print(f"results written to {out / 'results.json'} and {out / 'index.html'}")
+            console.print(
+                f"results written to {out / 'results.json'} and {out / 'index.html'} "
+                f"({manifest['seconds']:.1f} s)"
+            )
     failed = [c["name"] for r in results.values() for c in r["checks"] if not c["ok"]]
     if failed:
         Console(stderr=True).print(f"[red]{len(failed)} check(s) failed:[/] " + "; ".join(failed))

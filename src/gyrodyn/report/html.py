@@ -7,6 +7,7 @@ of :mod:`gyrodyn.reproduce` (the same that ``results.json`` holds).
 
 from __future__ import annotations
 
+import base64
 import datetime
 from html import escape
 
@@ -45,7 +46,8 @@ th { background: #f0f0f0; text-align: left; }
 td.num { font-family: monospace; white-space: nowrap; }
 td.ok { color: #176317; font-weight: bold; } td.fail { color: #b00020; font-weight: bold; }
 .cite { color: #555; font-style: italic; } .note { color: #555; font-size: 0.8rem; }
-figure { display: inline-block; margin: 1rem 1rem 0 0; } figcaption { font-size: 0.85rem; }
+figure { display: inline-block; vertical-align: top; max-width: 34rem; margin: 1rem 1rem 0 0; }
+figure img { max-width: 100%; height: auto; } figcaption { font-size: 0.85rem; }
 """
 
 
@@ -79,7 +81,23 @@ def _checks_table(checks: list[dict]) -> str:
     return f"<table><thead><tr>{head}</tr></thead><tbody>{''.join(rows)}</tbody></table>"
 
 
-def _section(name: str, result: dict, figures: list[tuple[str, str]]) -> str:
+def _figure(fig) -> str:
+    # an <img> with a data URI: nothing to fetch, and the browser reports whether it decoded
+    data = base64.b64encode(fig.svg.encode("utf-8")).decode("ascii")
+    links = " ".join(
+        f"<a href='{escape(path)}'>{escape(path.rsplit('.', 1)[-1].upper())}</a>"
+        for path in fig.files
+    )
+    return (
+        f"<figure id='fig-{escape(fig.key)}'>"
+        f"<img src='data:image/svg+xml;base64,{data}' alt='{escape(fig.caption)}'>"
+        f"<figcaption>{escape(fig.caption)}"
+        + (f" <span class='note'>Data: {links}</span>" if links else "")
+        + "</figcaption></figure>"
+    )
+
+
+def _section(name: str, result: dict, figures: list) -> str:
     parts = [f"<section id='{escape(name)}'>", f"<h2>{escape(name)}</h2>"]
     parts.append(f"<p class='cite'>{escape(result.get('citation', ''))}</p>")
     if name in STATEMENTS:
@@ -99,8 +117,10 @@ def _section(name: str, result: dict, figures: list[tuple[str, str]]) -> str:
             "<h3>Printed vs physical parameters</h3>"
             f"<p>{escape(result['discrepancy']['explanation'])}</p>"
         )
-    for caption, svg in figures:
-        parts.append(f"<figure>{svg}<figcaption>{escape(caption)}</figcaption></figure>")
+    if figures:
+        parts.append("<h3>Figures</h3>")
+    for fig in figures:
+        parts.append(_figure(fig))
     parts.append("</section>")
     return "\n".join(parts)
 
@@ -115,7 +135,9 @@ def reproduction_page(
     results : dict
         Paper name -> result dictionary of :mod:`gyrodyn.reproduce` (with ``checks``).
     figures : dict, optional
-        Paper name -> list of ``(caption, svg_text)``; the SVG is embedded inline.
+        Paper name -> list of :class:`gyrodyn.report.figures.RenderedFigure` (anything with
+        ``key``, ``caption``, ``svg`` and ``files``). Each SVG is embedded as a data URI; the
+        data files are linked relative to the page.
     """
     figures = figures or {}
     total = sum(len(r.get("checks", [])) for r in results.values())

@@ -486,3 +486,7 @@ def reproduce_koshlyakov1959(earth: Earth = EARTH, rtol: float = 1e-10) -> dict:
         "remedy_p_equals_nu": remedy,
         "checks": [ch.to_dict() for ch in checks],
     }
+
+
+#: The figures of this paper's page (:class:`gyrodyn.reproduce.figures.Figure`).
+FIGURES: tuple = ()

@@ -221,3 +221,7 @@ def _default() -> dict:
 def reproduce_kuzmina1985() -> dict:
     """Every number of Kuzmina 1985, sect. 3, with its check (JSON-ready)."""
     return copy.deepcopy(_default())
+
+
+#: The figures of this paper's page (:class:`gyrodyn.reproduce.figures.Figure`).
+FIGURES: tuple = ()

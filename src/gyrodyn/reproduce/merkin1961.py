@@ -567,3 +567,7 @@ def _reproduce(frame: Gyroframe) -> dict:
         "misprints": MISPRINTS,
         "checks": [c.to_dict() for c in checks + numeric],
     }
+
+
+#: The figures of this paper's page (:class:`gyrodyn.reproduce.figures.Figure`).
+FIGURES: tuple = ()
