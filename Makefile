@@ -4,7 +4,11 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: reproduce test lint bench clean
+# Debian's Chromium and its driver, for the browser test of the reproduction page
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+APT := DEBIAN_FRONTEND=noninteractive apt-get -y -q -o Dpkg::Use-Pty=0
+
+.PHONY: reproduce test browser docs lint bench clean
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -15,10 +19,24 @@ $(STAMP): pyproject.toml
 reproduce: $(STAMP)
 	$(BIN)/gyrodyn reproduce all --out reproduction
 
-test: $(STAMP)
+browser:
+	@if command -v chromium >/dev/null && command -v chromedriver >/dev/null; then :; else \
+	  echo "installing Debian's chromium and chromium-driver"; \
+	  $(SUDO) $(APT) install chromium chromium-driver >/dev/null 2>&1 || \
+	  { $(SUDO) $(APT) update >/dev/null && $(SUDO) $(APT) install chromium chromium-driver >/dev/null; }; \
+	fi
+
+test: $(STAMP) browser
 	$(BIN)/ruff check src tests benchmarks
 	$(BIN)/ruff format --check src tests benchmarks
-	$(BIN)/python -m pytest
+	GYRODYN_REQUIRE_BROWSER=1 $(BIN)/python -m pytest
+
+# regenerate the CLI reference and the README's chart after changing the CLI or the model
+docs: $(STAMP)
+	$(BIN)/gyrodyn reference --out docs/cli.md
+	tmp=$$(mktemp -d) && $(BIN)/gyrodyn chart two-rotor --x speed=0kn:40kn:300 \
+	  --y circulation-period=1min:60min:300 --latitude 80deg --out $$tmp/chart.nc \
+	  --png docs/images/chart.png && rm -rf $$tmp
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_monodromy.py
@@ -26,4 +44,4 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_memory.py
 
 clean:
-	rm -rf $(VENV) reproduction
+	rm -rf $(VENV) reproduction test-artifacts

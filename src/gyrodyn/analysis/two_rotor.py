@@ -33,6 +33,79 @@ class TwoRotorFloquet:
     half_circulation_amplification: float
     warnings: list[str] = field(default_factory=list)
 
+    def __repr__(self) -> str:
+        sol, hl = self.solution, self.high_latitude
+        v = sol.verdicts().item()
+        nu2, p2, Om0_sq = float(hl.nu2), float(hl.p2), float(hl.Omega0) ** 2
+        inside = bool(hl.first_approximation().in_band)
+        lines = [
+            f"TwoRotorFloquet(form {self.form!r}: latitude {math.degrees(self.latitude_rad):.6g}"
+            f" deg, speed {self.speed_m_s:.6g} m/s, circulation T = {self.period_s:.6g} s,"
+            f" initial course {math.degrees(self.initial_course_rad):.6g} deg)",
+            f"  verdict: {v.name} ({v.value})",
+            "  multipliers: " + ", ".join(f"{r:.6g}" for r in sol.multipliers),
+            "  |rho|: " + ", ".join(f"{abs(r):.6g}" for r in sol.multipliers),
+            f"  A1 = {float(sol.A1):.10g}, A2 = {float(sol.A2):.10g}; boundary distance "
+            f"{float(sol.boundary_distance):.4g}; growth rate {float(sol.growth_rate):.6g} 1/s",
+            f"  band (4.11): nu^2 = {nu2:.6g}, Omega0^2 = {Om0_sq:.6g}, p^2 = {p2:.6g} 1/s^2 "
+            f"({'inside' if inside else 'outside'}); mu = {float(hl.mu):.6g}",
+            f"  half-circulation amplification: {self.half_circulation_amplification:.6g}",
+        ]
+        if self.warnings:
+            lines.append(f"  warnings: {len(self.warnings)} (see .warnings)")
+        return "\n".join(lines)
+
+    def to_xarray(self):
+        """The analysis as an ``xarray.Dataset`` (scalars, and the dim ``multiplier``).
+
+        The variables of :meth:`FloquetSolution.to_xarray` plus the circulation, the
+        parameters of (4.5) (``nu2``, ``p2``, ``Omega0``, ``mu``, ``omega``) and the
+        half-circulation amplification; every variable has ``units`` and ``long_name``.
+        """
+        hl = self.high_latitude
+        ds = self.solution.to_xarray(())
+        extra = {
+            "latitude": (math.degrees(self.latitude_rad), "deg", "latitude phi"),
+            "speed": (self.speed_m_s, "m/s", "ship speed v"),
+            "circulation_period": (self.period_s, "s", "circulation period T"),
+            "initial_course": (math.degrees(self.initial_course_rad), "deg", "initial course"),
+            "nu2": (float(hl.nu2), "1/s^2", "nu^2 = g/R"),
+            "p2": (float(hl.p2), "1/s^2", "p^2 = Pl s / (2B sin phi)^2"),
+            "Omega0": (float(hl.Omega0), "rad/s", "Omega0 of (4.5)"),
+            "mu": (float(hl.mu), "1", "mu = v / (R u cos phi)"),
+            "omega": (float(hl.omega_rad_s), "rad/s", "circulation frequency 2 pi / T"),
+            "half_circulation_amplification": (
+                self.half_circulation_amplification,
+                "1",
+                "max over [0, T/2] of the amplification in the energy norm (sect. 5)",
+            ),
+        }
+        for name, (value, units, long_name) in extra.items():
+            ds[name] = ((), value, {"units": units, "long_name": long_name})
+        ds.attrs.update(
+            model="two-rotor gyrocompass, Koshlyakov 1959",
+            form=self.form,
+            warnings="; ".join(self.warnings),
+        )
+        return ds
+
+    def plot(self, *, ax=None, title: str | None = None):
+        """The multipliers against the unit circle (:func:`gyrodyn.plotting.floquet.plot_multipliers`).
+
+        Returns ``(fig, ax)``.
+        """
+        # plotting is a higher layer: imported here, so that analysis never needs matplotlib
+        from gyrodyn.plotting.floquet import plot_multipliers
+
+        if title is None:
+            title = (
+                f"two-rotor gyrocompass ({self.form}): phi = "
+                f"{math.degrees(self.latitude_rad):.4g} deg, v = {self.speed_m_s:.4g} m/s, "
+                f"T = {self.period_s:.4g} s"
+            )
+        label = self.solution.verdicts().item().name
+        return plot_multipliers(self.solution.multipliers, labels=[label], ax=ax, title=title)
+
     def to_dict(self) -> dict:
         """JSON-ready dictionary (the contract of ``gyrodyn floquet two-rotor --json``)."""
         sol, hl, e = self.solution, self.high_latitude, self.compass.earth

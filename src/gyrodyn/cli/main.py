@@ -184,6 +184,22 @@ def floquet_two_rotor(
     _emit(result.to_dict(), as_json, floquet_table)
 
 
+@app.command()
+def reference(
+    out: Annotated[
+        Path | None, typer.Option("--out", help="Write to this file instead of stdout.")
+    ] = None,
+) -> None:
+    """Print the CLI reference (every command's help) as Markdown: docs/cli.md."""
+    from gyrodyn.cli.reference import cli_reference
+
+    text = cli_reference(app)
+    if out is None:
+        typer.echo(text, nl=False)
+    else:
+        out.write_text(text, encoding="utf-8")
+
+
 def main() -> None:
     """Console-script entry point."""
     try:

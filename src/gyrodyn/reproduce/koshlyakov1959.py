@@ -15,6 +15,7 @@ from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
 from gyrodyn.constants.earth import EARTH, KNOT_M_S, Earth
+from gyrodyn.errors import GyrodynWarning
 from gyrodyn.models.two_rotor_gyrocompass import (
     GRAM_FORCE_CM_N_M,
     HighLatitudeCompass,
@@ -23,14 +24,27 @@ from gyrodyn.models.two_rotor_gyrocompass import (
     tuned_matrix,
     two_rotor_system,
 )
+from gyrodyn.plotting.gyrocompass import (
+    plot_multiplier_cases,
+    plot_swing_up,
+    plot_two_rotor_chart,
+)
 from gyrodyn.reproduce.checks import Check, compare_digits, compare_rel
+from gyrodyn.reproduce.figures import Figure
 from gyrodyn.scenarios.ship import Maneuver
 from gyrodyn.stability.floquet import monodromy
 from gyrodyn.stability.linear import biquadratic_roots
-from gyrodyn.stability.lyapunov import lyapunov_region, reciprocal_invariants
+from gyrodyn.stability.lyapunov import ReciprocalVerdict, lyapunov_region, reciprocal_invariants
 from gyrodyn.stability.solve import max_amplification, solve_floquet
 
-__all__ = ["PUBLISHED", "reproduce_koshlyakov1959"]
+__all__ = [
+    "FIGURES",
+    "PUBLISHED",
+    "compute_multipliers",
+    "compute_stability_chart",
+    "compute_swing_up",
+    "reproduce_koshlyakov1959",
+]
 
 CITATION = (
     "V. N. Koshlyakov, K teorii girokompasov (On the theory of gyrocompasses), PMM 23(5), 1959"
@@ -488,5 +502,266 @@ def reproduce_koshlyakov1959(earth: Earth = EARTH, rtol: float = 1e-10) -> dict:
     }
 
 
+# --- figures of the reproduction page ------------------------------------------------------
+
+#: The paper's operating point (sect. 4) and, for contrast, a point in an instability band of
+#: the chart (:func:`compute_stability_chart`): the same speed, a circulation of 18 min, where
+#: (3.8) fails by a complex quadruple off the unit circle.
+PAPER_SPEED_KN = 30.0
+PAPER_PERIOD_MIN = 4.0
+BAND_PERIOD_MIN = 18.0
+
+_DIMENSIONLESS = "1"
+_VERDICT_ATTRS = {
+    "flag_values": [v.code for v in ReciprocalVerdict],
+    "flag_meanings": " ".join(v.name for v in ReciprocalVerdict),
+}
+
+
+def _circulation_system(form: str, speed_kn: float, period_min: float):
+    """The compass of sect. 4 on circulations to port started North, as a periodic system."""
+    compass = TwoRotorGyrocompass.koshlyakov1959()
+    north = Maneuver.circulation(
+        math.radians(PUBLISHED["latitude_deg"]), speed_kn * KNOT_M_S, period_min * 60.0, 0.0, "port"
+    )
+    with warnings.catch_warnings():
+        # the printed compass violates (2.2) by 2.5 % (see "discrepancy"): known, recorded
+        warnings.simplefilter("ignore", GyrodynWarning)
+        return two_rotor_system(compass, north, form)
+
+
+def compute_multipliers(rtol: float = 1e-10):
+    """Floquet multipliers at the paper's point, by (4.5) and (1.2), and in a band.
+
+    Cases: ``paper_simplified`` (form (4.5)) and ``paper_full`` (form (1.2)) at 80 deg,
+    30 kn, T = 4 min (Koshlyakov 1959, sect. 4), and ``band_simplified``: (4.5) at 30 kn,
+    T = 18 min, inside an instability band of the chart.
+
+    Returns
+    -------
+    xarray.Dataset
+        Dims ``case`` (3) and ``k`` (4, by decreasing |rho|): ``rho_real``, ``rho_imag``,
+        ``abs_rho`` (case, k); ``A1``, ``A2`` (3.9)-(3.10), ``verdict`` (codes of
+        :class:`ReciprocalVerdict`), ``det_monodromy`` (case); all dimensionless.
+    """
+    import xarray as xr
+
+    cases = (
+        ("paper_simplified", "simplified", PAPER_PERIOD_MIN, "(4.5), T = 4 min"),
+        ("paper_full", "full", PAPER_PERIOD_MIN, "(1.2), T = 4 min"),
+        ("band_simplified", "simplified", BAND_PERIOD_MIN, "(4.5), T = 18 min (band)"),
+    )
+    sols = [
+        solve_floquet(_circulation_system(form, PAPER_SPEED_KN, t_min), rtol=rtol)
+        for _, form, t_min, _ in cases
+    ]
+    rho = np.stack([np.asarray(s.multipliers).reshape(4) for s in sols])
+    per_case = {
+        "A1": ([float(s.A1) for s in sols], "Lyapunov's invariant A1 = -tr M (3.9)", {}),
+        "A2": ([float(s.A2) for s in sols], "Lyapunov's invariant A2 (3.10)", {}),
+        "verdict": (
+            np.array([int(s.verdict) for s in sols], dtype=np.int8),
+            "Lyapunov's verdict (3.8)",
+            _VERDICT_ATTRS,
+        ),
+        "det_monodromy": (
+            [float(np.linalg.det(s.monodromy.matrix)) for s in sols],
+            "det M (Liouville: 1, since tr A = 0)",
+            {},
+        ),
+    }
+    data_vars = {
+        "rho_real": (("case", "k"), rho.real, {"long_name": "Re rho, multiplier"}),
+        "rho_imag": (("case", "k"), rho.imag, {"long_name": "Im rho, multiplier"}),
+        "abs_rho": (("case", "k"), np.abs(rho), {"long_name": "|rho|, multiplier modulus"}),
+        **{
+            name: (("case",), np.asarray(v), {"long_name": ln, **extra})
+            for name, (v, ln, extra) in per_case.items()
+        },
+    }
+    for _, _, attrs in data_vars.values():
+        attrs["units"] = _DIMENSIONLESS
+    coords = {
+        "case": ("case", [c[0] for c in cases], {"long_name": "case", "units": _DIMENSIONLESS}),
+        "k": ("k", np.arange(4), {"long_name": "multiplier index, by decreasing |rho|",
+                                  "units": _DIMENSIONLESS}),
+        "form": ("case", [c[1] for c in cases], {"long_name": "form of the equations",
+                                                 "units": _DIMENSIONLESS}),
+        "label": ("case", [c[3] for c in cases], {"long_name": "legend label",
+                                                  "units": _DIMENSIONLESS}),
+        "speed_kn": ("case", np.full(3, PAPER_SPEED_KN), {"long_name": "ship speed",
+                                                          "units": "kn"}),
+        "period_min": ("case", np.array([c[2] for c in cases]),
+                       {"long_name": "circulation period T", "units": "min"}),
+    }  # fmt: skip
+    attrs = {
+        "title": "Floquet multipliers of the two-rotor gyrocompass on a circulation",
+        "source": "Koshlyakov 1959, eqs. (4.5), (1.2), criterion (3.8), sect. 3-4",
+        "latitude_deg": PUBLISHED["latitude_deg"],
+        "compass": "Pl = 4550 gf cm, s = 200 gf cm, 2B = 21e4 gf cm s (sect. 4)",
+        "manoeuvre": "circulations to port, started North (sect. 4)",
+        "rtol": rtol,
+    }
+    return xr.Dataset(data_vars, coords=coords, attrs=attrs)
+
+
+def compute_stability_chart(rtol: float = 1e-10):
+    """Lyapunov's verdict (3.8) over ship speed x circulation period around the paper's point.
+
+    Speed 0-40 kn (101 values, 0.4 kn apart) by period 1-30 min (117 values, 0.25 min
+    apart), form (4.5) at 80 deg with the compass of sect. 4: the paper's point (30 kn,
+    4 min) and the contrast point (30 kn, 18 min) are grid points. The period reaches 30 min
+    because the instability bands lie at T of about 15-27 min: below 10 min the whole plane
+    is stable.
+
+    Returns
+    -------
+    xarray.Dataset
+        The chart of :func:`gyrodyn.sweep.chart.run_chart` (numpy-backed), dims ``(y, x)``
+        with ``x`` the speed (kn), ``y`` the period (min); attributes ``mark_x``, ``mark_y``
+        (the paper's point) and ``band_x``, ``band_y`` (the contrast point), in kn and min.
+    """
+    import tempfile
+
+    from gyrodyn.sweep.chart import TwoRotorChart, run_chart
+    from gyrodyn.sweep.grid import Axis
+
+    chart = TwoRotorChart(
+        Axis.parse("speed=0kn:40kn:101"),
+        Axis.parse("circulation-period=1min:30min:117"),
+        {},
+        form="simplified",
+        rtol=rtol,
+        chunk_size=1 << 14,  # the whole chart in one batch
+    )
+    with tempfile.TemporaryDirectory(prefix="gyrodyn-chart-") as work:
+        ds = run_chart(chart, work).load()  # eager: the chunk files go with the directory
+    for name, var in ds.data_vars.items():
+        var.attrs.setdefault("units", _DIMENSIONLESS)
+        var.attrs.setdefault("long_name", name)
+    ds.attrs.update(
+        title="Stability chart of the two-rotor gyrocompass: speed x circulation period",
+        source="Koshlyakov 1959, eq. (4.5), criterion (3.8), sect. 3-4",
+        latitude_deg=PUBLISHED["latitude_deg"],
+        mark_x=PAPER_SPEED_KN,
+        mark_y=PAPER_PERIOD_MIN,
+        band_x=PAPER_SPEED_KN,
+        band_y=BAND_PERIOD_MIN,
+    )
+    return ds
+
+
+def compute_swing_up(samples: int = 480, rtol: float = 1e-10):
+    """Swing-up over half a circulation at the paper's point (Koshlyakov 1959, sect. 5).
+
+    System (4.5) from the printed p^2, Omega0^2, nu^2 (sect. 4; the one whose monodromy is
+    (4.16)/(4.18)), integrated over ``0 <= t <= pi/omega = T/2`` = 120 s.
+
+    Parameters
+    ----------
+    samples : int
+        Number of equally spaced times after t = 0 (the dataset has ``samples + 1``).
+
+    Returns
+    -------
+    xarray.Dataset
+        Over ``t`` (s): ``amplification`` = ``||W X(t) W^-1||_2`` (the worst case over all
+        x(0) in the norm ``||W x||`` of :func:`energy_weights`), its
+        ``running_max_amplification``, ``first_approximation_growth`` = exp(m t) with m of
+        (4.13), and the response ``response_x1`` ... ``response_x4`` = x_j(t) for x(0) =
+        (1, 0, 0, 0) (a unit azimuth deviation, (2.1)) with its ``response_energy_norm``;
+        all dimensionless.
+    """
+    import xarray as xr
+
+    from gyrodyn.stability.floquet import propagate
+
+    P = PUBLISHED
+    period_s = P["period_min"] * 60.0
+    hl = HighLatitudeCompass.from_paper(
+        P["p2"], P["Omega0_sq"], P["nu2"], math.radians(P["latitude_deg"]), period_s
+    )
+    half_s = period_s / 2
+    prop = propagate(hl.matrix, half_s, fractions=np.arange(1, samples + 1) / samples, rtol=rtol)
+    X = np.concatenate([np.eye(4)[None], prop.matrices])  # X(0) = I
+    t_s = np.linspace(0.0, half_s, samples + 1)
+    w = hl.energy_weights()
+    amp = np.linalg.norm(w[:, None] * X / w[None, :], ord=2, axis=(-2, -1))
+    x = X[:, :, 0]  # the first column: the motion from x(0) = e1
+    m = float(hl.first_approximation().m)
+    k_max = int(np.argmax(amp))
+    names = {
+        1: "x1, azimuth deviation (2.1)",
+        2: "x2 = beta, elevation of the north end",
+        3: "x3 = gamma, rotation about North-South",
+        4: "x4, rotor deflection delta (2.1)",
+    }
+    data_vars = {
+        "amplification": (amp, "max over x(0) of ||W x(t)|| / ||W x(0)||"),
+        "running_max_amplification": (
+            np.maximum.accumulate(amp),
+            "max over 0 <= s <= t of ||W X(s) W^-1||_2",
+        ),
+        "first_approximation_growth": (np.exp(m * t_s), "exp(m t), m of (4.13)"),
+        "response_energy_norm": (
+            np.linalg.norm(w * x, axis=-1) / w[0],
+            "||W x(t)|| / ||W x(0)|| for x(0) = e1",
+        ),
+        **{f"response_x{k}": (x[:, k - 1], names[k] + " per unit x1(0)") for k in names},
+    }
+    ds = xr.Dataset(
+        {
+            k: ("t", v, {"units": _DIMENSIONLESS, "long_name": ln})
+            for k, (v, ln) in data_vars.items()
+        },
+        coords={
+            "t": ("t", t_s, {"units": "s", "long_name": "time since the start of the circulation"})
+        },
+        attrs={
+            "title": "Swing-up of the two-rotor gyrocompass over half a circulation",
+            "source": "Koshlyakov 1959, eq. (4.5), sect. 5 (first approximation (4.13)-(4.14))",
+            "parameters": "printed p^2 = 2.0300e-5, Omega0^2 = 1.02438e-5, nu^2 = 0.15376e-5 "
+            "s^-2; latitude 80 deg, T = 4 min",
+            "period_s": period_s,
+            "m_per_s": m,
+            "max_amplification": float(amp[k_max]),
+            "t_at_max_s": float(t_s[k_max]),
+            "weights": "W = energy_weights(phi, u, nu^2, p^2) (norm conserved when p = nu)",
+            "rtol": rtol,
+        },
+    )
+    return ds
+
+
 #: The figures of this paper's page (:class:`gyrodyn.reproduce.figures.Figure`).
-FIGURES: tuple = ()
+FIGURES: tuple = (
+    Figure(
+        "multipliers",
+        "Floquet multipliers of the two-rotor gyrocompass at the paper's point (80 deg, "
+        "30 kn, T = 4 min, sect. 4) by the simplified form (4.5) and the full equations "
+        "(1.2): all four on the unit circle, stable by (3.8). For contrast, a circulation "
+        "of 18 min at the same speed, inside an instability band: a complex quadruple "
+        "off the circle.",
+        compute_multipliers,
+        plot_multiplier_cases,
+    ),
+    Figure(
+        "stability_chart",
+        "Lyapunov's verdict (3.8) for (4.5) over ship speed and circulation period at "
+        "80 deg; the star is the paper's point (30 kn, 4 min), the diamond the contrast "
+        "point of the first figure. Below 10 min the plane is stable; the bands of "
+        "parametric resonance lie at 15-27 min.",
+        compute_stability_chart,
+        plot_two_rotor_chart,
+    ),
+    Figure(
+        "swing_up",
+        "Swing-up over half a circulation (sect. 5): the largest amplification "
+        "||W X(t) W^-1||_2 of the perturbations over 0 < t < pi/omega with the hyperbolic "
+        "growth exp(m t) of the first approximation (4.14), and the response of the four "
+        "coordinates to a unit initial azimuth deviation, for (4.5) with the printed "
+        "parameters.",
+        compute_swing_up,
+        plot_swing_up,
+    ),
+)

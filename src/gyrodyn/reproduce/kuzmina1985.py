@@ -13,12 +13,20 @@ import copy
 import math
 from functools import cache
 
-from gyrodyn.analysis.gimbal_drift import analyze_gimbal_drift
+from gyrodyn.analysis.gimbal_drift import GimbalDrift, analyze_gimbal_drift
+from gyrodyn.bounds.aposteriori import remainder_bound
 from gyrodyn.bounds.successive import successive_approximations
 from gyrodyn.models.gimbal_gyroscope import GimbalGyroscope
 from gyrodyn.reproduce.checks import Check, compare_digits, compare_rel
 
-__all__ = ["PUBLISHED", "reproduce_kuzmina1985"]
+__all__ = [
+    "FIGURES",
+    "PUBLISHED",
+    "alpha_approximations_dataset",
+    "bound_band_dataset",
+    "drift_rates_dataset",
+    "reproduce_kuzmina1985",
+]
 
 CITATION = (
     "R. P. Kuzmina, Ob otsenke ukhoda giroskopa v kardanovom podvese (On the estimate of the "
@@ -54,11 +62,20 @@ MISPRINTS = {
 
 
 @cache
+def _analysis() -> GimbalDrift:
+    """The analysis at sect. 3's example, shared by the checks and the figures."""
+    P = PUBLISHED
+    gyro = GimbalGyroscope.kuzmina1985()
+    beta0 = math.radians(P["beta0_deg"])
+    return analyze_gimbal_drift(gyro, beta0, P["alpha_rate0"], P["beta_rate0"])
+
+
+@cache
 def _default() -> dict:
     P = PUBLISHED
     gyro = GimbalGyroscope.kuzmina1985()
     beta0 = math.radians(P["beta0_deg"])
-    r = analyze_gimbal_drift(gyro, beta0, P["alpha_rate0"], P["beta_rate0"])
+    r = _analysis()
     out = r.to_dict()
     cos_b = abs(math.cos(beta0))
     checks: list[Check] = []
@@ -223,5 +240,291 @@ def reproduce_kuzmina1985() -> dict:
     return copy.deepcopy(_default())
 
 
+# ----------------------------------------------------------------------------------------
+# Figures of the reproduction page
+
+#: Time samples over [0, T] of the figures' curves; every BAND_STRIDE-th one (t = k T / 16)
+#: also gets the rigorous bound (2.8).
+N_SAMPLES = 401
+BAND_STRIDE = 25
+#: Subintervals of the bound's majorant integrals at the intermediate times: 64 keeps the 15
+#: extra evaluations near 0.1 s each (looser than the 400 used at T, still rigorous).
+BAND_PIECES = 64
+
+
+def _attrs(units: str, long_name: str) -> dict:
+    return {"units": units, "long_name": long_name}
+
+
+def _time_coords(t_s, ts_s: float) -> dict:
+    return {
+        "t": ("t", t_s, _attrs("s", "time t")),
+        "tau": ("t", t_s / ts_s, _attrs("1", "scaled time tau = t / t* of (2.2)")),
+    }
+
+
+@cache
+def _trajectories() -> dict:
+    """alpha(t) - alpha0 exact (2.1) and the terms x_1..x_3 of (1.3) on ``N_SAMPLES`` times.
+
+    Returns a dict of read-only arrays (rad, s): ``t_s``, ``exact``, ``terms`` (3, m).
+    """
+    import numpy as np
+
+    P, r = PUBLISHED, _analysis()
+    gyro = GimbalGyroscope.kuzmina1985()
+    beta0 = r.beta0_rad
+    t_s = np.linspace(0.0, r.T, N_SAMPLES)  # t_s[-1] == T exactly: the bound's own time
+    sol = gyro.simulate(beta0, P["alpha_rate0"], P["beta_rate0"], r.T, t_eval=t_s)
+    x0 = [0.0, 0.0, r.time_scale_s * P["alpha_rate0"], r.time_scale_s * P["beta_rate0"]]
+    approx = successive_approximations(gyro.scaled_problem(beta0), x0, t_s / r.time_scale_s, 3)
+    out = {"t_s": t_s, "exact": sol.y[0], "terms": approx.terms[:, :, 0]}
+    for v in out.values():
+        v.setflags(write=False)
+    return out
+
+
+@cache
+def _band() -> dict:
+    """The enclosure (2.8) of alpha(t) - alpha0 at t = k T / 16, k = 1..16 (rad).
+
+    The last one is the analysis's own bound at T (400 pieces); the others are evaluated here
+    with ``BAND_PIECES``. Returns ``index`` (positions in the time samples), ``lower``,
+    ``upper``, ``remainder`` (floats rounded outwards).
+    """
+    import numpy as np
+
+    P, r = PUBLISHED, _analysis()
+    gyro = GimbalGyroscope.kuzmina1985()
+    beta0, ts = r.beta0_rad, r.time_scale_s
+    problem = gyro.scaled_problem(beta0)
+    x0 = [0.0, 0.0, ts * P["alpha_rate0"], ts * P["beta_rate0"]]
+    t_s = _trajectories()["t_s"]
+    index = list(range(BAND_STRIDE, N_SAMPLES, BAND_STRIDE))
+    lower, upper, remainder = [], [], []
+    for i in index:
+        if i == N_SAMPLES - 1:
+            b = r.bound  # at T: reuse, do not recompute
+        else:
+            b = remainder_bound(
+                problem,
+                lambda s: gyro.cauchy_matrix(beta0, s, balls=True),
+                x0,
+                float(t_s[i] / ts),
+                pieces=BAND_PIECES,
+            )
+        enc = b.enclosure()
+        if enc is None:  # (2.7) fails: no band at this time
+            for column in (lower, upper, remainder):
+                column.append(math.nan)
+            continue
+        # float() rounds to nearest: step one ulp outwards to keep the enclosure rigorous
+        lower.append(math.nextafter(float(enc.lower()), -math.inf))
+        upper.append(math.nextafter(float(enc.upper()), math.inf))
+        remainder.append(math.nextafter(float(b.remainder.upper()), math.inf))
+    return {
+        "index": np.array(index),
+        "lower": np.array(lower),
+        "upper": np.array(upper),
+        "remainder": np.array(remainder),
+    }
+
+
+def alpha_approximations_dataset():
+    """alpha(t) - alpha0 over [0, T]: exact (2.1) vs the partial sums X_1, X_2 of (1.3).
+
+    Returns
+    -------
+    xarray.Dataset
+        Over ``t`` (s, ``N_SAMPLES`` points; ``tau = t/t*`` alongside): ``alpha_exact``,
+        ``alpha_X1``, ``alpha_X2``, ``alpha_x3`` (the third-order term), all in rad.
+    """
+    import xarray as xr
+
+    r, tr = _analysis(), _trajectories()
+    x = tr["terms"]
+    ang = "rad"
+    return xr.Dataset(
+        {
+            "alpha_exact": ("t", tr["exact"].copy(), _attrs(ang, "alpha - alpha0, exact (2.1)")),
+            "alpha_X1": ("t", x[0].copy(), _attrs(ang, "first approximation X_1, (1.3)")),
+            "alpha_X2": ("t", x[0] + x[1], _attrs(ang, "second approximation X_2, (1.2)-(1.3)")),
+            "alpha_x3": ("t", x[2].copy(), _attrs(ang, "third-order term x_3 of (1.3)")),
+        },
+        coords=_time_coords(tr["t_s"], r.time_scale_s),
+        attrs={
+            "title": "alpha(t): exact vs the first and second approximations",
+            "source": "Kuzmina 1985, eqs. (2.1), (1.2)-(1.3), sect. 3's example",
+            "T_s": r.T,
+            "eps": r.eps,
+            "method": "exact: DOP853 rtol 1e-13; hierarchy (1.3): DOP853 rtol 1e-12",
+        },
+    )
+
+
+def bound_band_dataset():
+    """The rigorous enclosure (2.8) of alpha(t) - alpha0 at t = k T/16, around X_2.
+
+    Returns
+    -------
+    xarray.Dataset
+        Over ``t`` (s): ``alpha_exact``, ``alpha_X2`` (rad) everywhere; ``alpha_lower``,
+        ``alpha_upper``, ``remainder_bound`` (rad) at the 16 bound times, NaN elsewhere;
+        ``alpha_published_lower``, ``alpha_published_upper`` (rad): the printed (3.2) times T,
+        at t = T only.
+    """
+    import numpy as np
+    import xarray as xr
+
+    r, tr, band = _analysis(), _trajectories(), _band()
+    x = tr["terms"]
+    m = tr["t_s"].size
+
+    def at_nodes(values, index):
+        out = np.full(m, math.nan)
+        out[index] = values
+        return out
+
+    plo, phi = PUBLISHED["drift_enclosure"]
+    last = np.array([m - 1])
+    ang = "rad"
+    return xr.Dataset(
+        {
+            "alpha_exact": ("t", tr["exact"].copy(), _attrs(ang, "alpha - alpha0, exact (2.1)")),
+            "alpha_X2": ("t", x[0] + x[1], _attrs(ang, "second approximation X_2, (1.3)")),
+            "alpha_lower": (
+                "t",
+                at_nodes(band["lower"], band["index"]),
+                _attrs(ang, "rigorous lower bound of alpha - alpha0, (2.8)"),
+            ),
+            "alpha_upper": (
+                "t",
+                at_nodes(band["upper"], band["index"]),
+                _attrs(ang, "rigorous upper bound of alpha - alpha0, (2.8)"),
+            ),
+            "remainder_bound": (
+                "t",
+                at_nodes(band["remainder"], band["index"]),
+                _attrs(ang, "c_1* + b_1 v* + a_1 v*^2, right-hand side of (2.8)"),
+            ),
+            "alpha_published_lower": (
+                "t",
+                at_nodes([plo * r.T], last),
+                _attrs(ang, "published lower bound of alpha(T) - alpha0, (3.2) times T"),
+            ),
+            "alpha_published_upper": (
+                "t",
+                at_nodes([phi * r.T], last),
+                _attrs(ang, "published upper bound of alpha(T) - alpha0, (3.2) times T"),
+            ),
+        },
+        coords=_time_coords(tr["t_s"], r.time_scale_s),
+        attrs={
+            "title": "Rigorous a-posteriori enclosure of alpha(t) around the second approximation",
+            "source": "Kuzmina 1985, eqs. (2.6)-(2.8), (3.2)",
+            "T_s": r.T,
+            "band_pieces": f"{BAND_PIECES} before T, 400 at T",
+            "theorem": (
+                f"the theorem's a-priori bound (sect. 1) does not cover eps = {r.eps:.3g} "
+                f"(eps_* = {r.theorem[2].eps_star:.3g} for n = 2): not drawn"
+            ),
+        },
+    )
+
+
+def drift_rates_dataset():
+    """The drift estimates of sect. 3 side by side, ours and the printed ones (1/s).
+
+    Returns
+    -------
+    xarray.Dataset
+        Over ``estimate`` (labels): ``drift`` (1/s), ``drift_lower``, ``drift_upper`` (1/s, NaN
+        for a point value), ``published`` (1 for a printed number).
+    """
+    import numpy as np
+    import xarray as xr
+
+    P, r = PUBLISHED, _analysis()
+    nan = math.nan
+    lo, hi = r.drift_bound or (nan, nan)
+    plo, phi = P["drift_enclosure"]
+    rows = [
+        ("exact (alpha(T) - alpha0)/T, (2.1)", r.drift_over_T, nan, nan, 0),
+        ("rigorous enclosure, ours (2.8)", (lo + hi) / 2, lo, hi, 0),
+        ("enclosure, published (3.2)", (plo + phi) / 2, plo, phi, 1),
+        ("second approximation alpha2(T)/T, (1.3)", r.alpha2_T / r.T, nan, nan, 0),
+        ("mean drift over the true period", r.mean_drift, nan, nan, 0),
+        ("Magnus (averaging), ours", r.magnus_drift, nan, nan, 0),
+        ("Magnus, published (sect. 3)", P["magnus_drift"], nan, nan, 1),
+    ]
+    labels, value, lower, upper, published = zip(*rows, strict=True)
+    rate = "1/s"
+    return xr.Dataset(
+        {
+            "drift": ("estimate", np.array(value), _attrs(rate, "drift rate of alpha (rad/s)")),
+            "drift_lower": (
+                "estimate",
+                np.array(lower),
+                _attrs(rate, "lower end of the interval (NaN: a point value)"),
+            ),
+            "drift_upper": (
+                "estimate",
+                np.array(upper),
+                _attrs(rate, "upper end of the interval (NaN: a point value)"),
+            ),
+            "published": (
+                "estimate",
+                np.array(published, dtype=np.int8),
+                _attrs("1", "1: printed in the paper, 0: this reproduction"),
+            ),
+        },
+        coords={"estimate": ("estimate", list(labels), _attrs("1", "estimate and its source"))},
+        attrs={
+            "title": "Drift of the gimbaled gyroscope at sect. 3's example",
+            "source": "Kuzmina 1985, eqs. (2.8), (3.2), sect. 3 (Magnus)",
+            "T_s": r.T,
+            "true_period_s": r.true_period,
+        },
+    )
+
+
+def _figures() -> tuple:
+    from gyrodyn.plotting.gimbal import plot_alpha_approximations, plot_bound_band, plot_drift_rates
+    from gyrodyn.reproduce.figures import Figure
+
+    return (
+        Figure(
+            "alpha_approximations",
+            "alpha(t) - alpha0 of (2.1) over one period T of the first approximation (beta0 = 30 "
+            "deg, alpha'0 = 8 1/s), against the partial sums X_1, X_2 of the successive "
+            "approximations (1.3); below, their errors: X_1 misses a second-order term, X_2 only "
+            "the third-order one (about 30 times smaller).",
+            alpha_approximations_dataset,
+            plot_alpha_approximations,
+        ),
+        Figure(
+            "bound_band",
+            "The rigorous a-posteriori enclosure (2.8), alpha^(1) + alpha^(2) +- (c_1* + b_1 v* + "
+            "a_1 v*^2), evaluated in ball arithmetic at the 16 times t = k T/16 only (the bound "
+            "holds at each evaluated time; between them nothing is claimed), with the exact "
+            "alpha(t) inside it; at t = T the published enclosure (3.2) times T beside ours. The "
+            "theorem's a-priori bound of sect. 1 does not cover this initial condition (eps > "
+            "eps_*), so it is not drawn.",
+            bound_band_dataset,
+            plot_bound_band,
+        ),
+        Figure(
+            "drift_rates",
+            "Drift rates in 1/s at sect. 3's example: the exact (alpha(T) - alpha0)/T, our "
+            "rigorous enclosure (2.8) and the published one (3.2), the second approximation "
+            "alpha^(2)(T)/T, the mean drift over the true nutation period, and Magnus's value "
+            "(ours and printed). Over T the drift is about three times the mean drift: the "
+            "first-order oscillation has not closed at T (see the explanation).",
+            drift_rates_dataset,
+            plot_drift_rates,
+        ),
+    )
+
+
 #: The figures of this paper's page (:class:`gyrodyn.reproduce.figures.Figure`).
-FIGURES: tuple = ()
+FIGURES: tuple = _figures()

@@ -1,4 +1,5 @@
-"""Voyage scenario files: a ship's manoeuvres written in TOML, read into a :class:`LegSequence`.
+"""Voyage scenario files: a ship's manoeuvres written in TOML, read into a :class:`LegSequence`
+(wrapped in a :class:`ShipOscillation` when the file gives rolling or pitching).
 
 A scenario file gives the start of the voyage and a list of legs; every quantity is a quoted
 string with its unit (``"30 kn"``, ``"4 min"``, ``"80 deg"``, ``"0.5 deg/s"``,
@@ -34,9 +35,24 @@ decreases the course. Example::
     to_speed = "10 kn"          # or by = "-5 kn"; exactly one
     acceleration = "0.05 m/s^2" # magnitude, or duration = "2 min"; exactly one
 
+    [rolling]                   # optional: theta = amplitude sin(2 pi t / period + phase)
+    amplitude = "10 deg"        # 0 deg <= amplitude < 30 deg; > 0 with the starboard side down
+    period = "8 s"              # > 0
+    phase = "0 deg"             # optional; default 0
+
+    [pitching]                  # optional, the same keys; psi > 0 bow up
+    amplitude = "3 deg"
+    period = "6 s"
+
     [options]                   # optional
     repeat = false              # repeat the legs periodically (they must then close)
     duration = "2 h"            # total simulation time; default: the sum of the legs
+    lever_arm = "3 m"           # height of the suspension point above the centre of rotation
+                                # (>= 0); required with [rolling] or [pitching]
+
+Rolling and pitching move the suspension point against the hull (see
+:class:`gyrodyn.scenarios.ship.ShipOscillation` for the sign conventions and the model); the
+scenario's ``maneuver`` then includes that motion.
 
 :func:`load_scenario` and :func:`parse_scenario` check the whole file and report every problem
 found at once in one :class:`ScenarioError`; key paths count the legs from 0 (``legs[0]`` is
@@ -53,7 +69,14 @@ from pathlib import Path
 
 from gyrodyn.constants.earth import EARTH, Earth
 from gyrodyn.errors import InputError
-from gyrodyn.scenarios.ship import Leg, LegSequence
+from gyrodyn.scenarios.ship import (
+    MAX_OSCILLATION_AMPLITUDE_RAD,
+    Leg,
+    LegSequence,
+    Maneuver,
+    Oscillation,
+    ShipOscillation,
+)
 from gyrodyn.units import parse_quantity
 
 __all__ = ["Scenario", "ScenarioError", "load_scenario", "parse_scenario"]
@@ -62,9 +85,10 @@ _KNOT_M_S = 1852.0 / 3600.0
 _ANGLE_TOL_RAD = 1e-9  # courses closer than this are "the same course"
 _TWO_PI = 2.0 * math.pi
 
-_TOP_KEYS = ("name", "description", "start", "legs", "options")
+_TOP_KEYS = ("name", "description", "start", "legs", "rolling", "pitching", "options")
 _START_KEYS = ("latitude", "speed", "course")
-_OPTION_KEYS = ("repeat", "duration")
+_OPTION_KEYS = ("repeat", "duration", "lever_arm")
+_OSCILLATION_KEYS = ("amplitude", "period", "phase")
 _LEG_KEYS: dict[str, tuple[str, ...]] = {
     "straight": ("kind", "duration"),
     "circulation": ("kind", "period", "direction", "count"),
@@ -122,22 +146,30 @@ class Scenario:
         The scenario's name (the file's stem when the file gives none).
     description : str
         Free text ("" when the file gives none).
-    maneuver : LegSequence
-        The velocity history of the ship.
+    maneuver : LegSequence or ShipOscillation
+        The velocity history of the suspension point: the legs, wrapped with the rolling and
+        pitching when the file gives them.
     duration_s : float
         Total simulation time (s): ``options.duration``, or else the sum of the legs.
     source : str
         The file the scenario was read from, or ``"<string>"``.
     legs_summary : tuple of str
         One readable line per leg, e.g. ``"turn to port by 90 deg in 90 s"``.
+    rolling, pitching : Oscillation or None
+        The ``[rolling]`` and ``[pitching]`` tables (rad, s), None when absent.
+    lever_arm_m : float or None
+        ``options.lever_arm`` (m), None when the file gives none.
     """
 
     name: str
     description: str
-    maneuver: LegSequence
+    maneuver: Maneuver
     duration_s: float
     source: str
     legs_summary: tuple[str, ...]
+    rolling: Oscillation | None = None
+    pitching: Oscillation | None = None
+    lever_arm_m: float | None = None
 
 
 class _Problems:
@@ -163,6 +195,7 @@ _EXAMPLES = {
     "time": "4 min",
     "acceleration": "0.05 m/s^2",
     "turn_rate": "1 deg/s",
+    "length": "3 m",
 }
 
 
@@ -501,12 +534,13 @@ def _read_start(problems: _Problems, data: dict) -> tuple[float | None, ...]:
     return values["latitude"], values["speed"], values["course"]
 
 
-def _read_options(problems: _Problems, data: dict) -> tuple[bool, float | None]:
+def _read_options(problems: _Problems, data: dict) -> tuple[bool, float | None, float | None]:
+    """``repeat``, ``duration`` (s) and ``lever_arm`` (m), None where absent or bad."""
     if "options" not in data:
-        return False, None
-    options = _require_table(problems, data, "options", "repeat and/or duration")
+        return False, None, None
+    options = _require_table(problems, data, "options", "repeat, duration and/or lever_arm")
     if options is None:
-        return False, None
+        return False, None, None
     _check_keys(problems, options, _OPTION_KEYS, "options", "in [options]")
     repeat = options.get("repeat", False)
     if not isinstance(repeat, bool):
@@ -515,7 +549,52 @@ def _read_options(problems: _Problems, data: dict) -> tuple[bool, float | None]:
     duration = None
     if "duration" in options:
         duration = _positive(problems, options, "duration", "options", "time", "duration")
-    return repeat, duration
+    lever_arm = None
+    if "lever_arm" in options:
+        lever_arm = _quantity(problems, options, "lever_arm", "options", "length")
+        if lever_arm is not None and lever_arm < 0:
+            problems.add(
+                "options.lever_arm",
+                f"got {options['lever_arm']!r}",
+                "a height >= 0 of the suspension point above the centre of rotation",
+            )
+            lever_arm = None
+    return repeat, duration, lever_arm
+
+
+def _read_oscillation(problems: _Problems, data: dict, key: str) -> tuple[bool, Oscillation | None]:
+    """Whether the ``[key]`` table (rolling or pitching) is given, and its oscillation (None
+    with the problems recorded if bad)."""
+    if key not in data:
+        return False, None
+    table = _require_table(problems, data, key, "amplitude, period and optionally phase")
+    if table is None:
+        return True, None
+    _check_keys(problems, table, _OSCILLATION_KEYS, key, f"in [{key}]")
+    amplitude = None
+    if "amplitude" not in table:
+        _missing(problems, key, "amplitude", "e.g. amplitude = '10 deg'")
+    else:
+        amplitude = _quantity(problems, table, "amplitude", key, "angle")
+        if amplitude is not None and not 0 <= amplitude < MAX_OSCILLATION_AMPLITUDE_RAD:
+            problems.add(
+                f"{key}.amplitude",
+                f"got {table['amplitude']!r}",
+                "0 deg <= amplitude < 30 deg",
+                "The suspension point's motion is linearised in the angle",
+            )
+            amplitude = None
+    period = (
+        _positive(problems, table, "period", key, "time", "period")
+        if "period" in table
+        else _missing(problems, key, "period", "e.g. period = '8 s'")
+    )
+    phase = 0.0
+    if "phase" in table:
+        phase = _quantity(problems, table, "phase", key, "angle")
+    if amplitude is None or period is None or phase is None:
+        return True, None
+    return True, Oscillation(amplitude, period, phase)
 
 
 def _read_legs(problems: _Problems, data: dict, state: _State) -> tuple[list[Leg], list[str], bool]:
@@ -587,7 +666,8 @@ def parse_scenario(text: str, source: str = "<string>", *, earth: Earth = EARTH)
     ScenarioError
         Listing every problem found: TOML syntax, unknown or missing keys, quantities without
         or with wrong units, values out of range, a speed falling below zero, a repeated
-        sequence that does not close on its course and speed.
+        sequence that does not close on its course and speed, rolling or pitching without
+        ``options.lever_arm``.
     """
     problems = _Problems(source)
     try:
@@ -612,7 +692,26 @@ def parse_scenario(text: str, source: str = "<string>", *, earth: Earth = EARTH)
     latitude, speed, course = _read_start(problems, data)
     state = _State(course, speed)
     legs, summaries, complete = _read_legs(problems, data, state)
-    repeat, duration = _read_options(problems, data)
+    repeat, duration, lever_arm = _read_options(problems, data)
+    has_rolling, rolling = _read_oscillation(problems, data, "rolling")
+    has_pitching, pitching = _read_oscillation(problems, data, "pitching")
+    if (
+        (has_rolling or has_pitching)
+        and lever_arm is None
+        and "lever_arm" not in data.get("options", {})
+    ):
+        problems.add(
+            "options.lever_arm",
+            "missing (needed by "
+            + " and ".join(
+                f"[{k}]"
+                for k, given in (("rolling", has_rolling), ("pitching", has_pitching))
+                if given
+            )
+            + ")",
+            "the height of the suspension point above the centre of rotation, "
+            "e.g. lever_arm = '3 m'",
+        )
 
     if repeat and complete and state.course is not None and state.speed is not None:
         dcourse = math.remainder(state.course - course, _TWO_PI)
@@ -632,6 +731,10 @@ def parse_scenario(text: str, source: str = "<string>", *, earth: Earth = EARTH)
         except InputError as exc:
             path = "options.repeat" if exc.parameter == "repeat" else exc.parameter
             problems.add_error(path, exc)
+    if maneuver is not None and (rolling is not None or pitching is not None):
+        maneuver = ShipOscillation(
+            maneuver, rolling=rolling, pitching=pitching, lever_arm_m=lever_arm
+        )
     if problems.items:
         raise ScenarioError(source, problems.items)
     assert maneuver is not None
@@ -643,6 +746,9 @@ def parse_scenario(text: str, source: str = "<string>", *, earth: Earth = EARTH)
         duration_s=maneuver.duration_s if duration is None else duration,
         source=source,
         legs_summary=tuple(summaries),
+        rolling=rolling,
+        pitching=pitching,
+        lever_arm_m=lever_arm,
     )
 
 

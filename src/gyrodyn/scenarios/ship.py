@@ -4,6 +4,9 @@ Courses are navigational: measured from North towards East (rad), so that
 ``v_N = v cos(course)``, ``v_E = v sin(course)``. A turn to port (anticlockwise seen from
 above) decreases the course. Koshlyakov's circulations (1959, eqs. (3.1) and sect. 4) are
 turns to port started East (course 90 deg) and North (course 0).
+
+:class:`ShipOscillation` (``Maneuver.with_oscillations``) adds the motion of a suspension
+point above the centre of rotation when the ship rolls and pitches.
 """
 
 from __future__ import annotations
@@ -19,9 +22,25 @@ from numpy.typing import ArrayLike, NDArray
 from gyrodyn.constants.earth import EARTH, Earth
 from gyrodyn.errors import InputError
 
-__all__ = ["Leg", "LegSequence", "Maneuver", "SteadyTurn"]
+__all__ = [
+    "MAX_OSCILLATION_AMPLITUDE_RAD",
+    "Leg",
+    "LegSequence",
+    "Maneuver",
+    "Oscillation",
+    "ShipOscillation",
+    "SteadyTurn",
+]
 
 _TAYLOR_LIMIT = 1e-3  # |turn angle| below which the latitude integral uses its series
+_AT_REST_M_S = 1e-12  # below this speed the course is not defined by the velocity
+_PERIOD_RTOL = 1e-9  # relative tolerance of "T divides P"
+_MAX_MULTIPLE = 64  # largest multiple of the longest oscillation period tried as common period
+_SAMPLES_PER_OSCILLATION = 64  # sampling of speed_maxima per shortest oscillation period
+
+#: Largest rolling or pitching amplitude (rad, 30 deg): the suspension point's motion is
+#: linearised in the angle (sin(theta) ~ theta, error < 5 % at 30 deg).
+MAX_OSCILLATION_AMPLITUDE_RAD = math.radians(30.0)
 
 
 def _check_latitude(latitude_rad: NDArray, parameter: str = "latitude") -> None:
@@ -126,6 +145,27 @@ class Maneuver(ABC):
         """Latitude of the ship at time ``t`` (rad): d(latitude)/dt = v_N / R."""
         return self.latitude0_rad + self._state(t)[4] / self.earth.radius_m
 
+    def course_and_rate(self, t: ArrayLike) -> tuple[NDArray, NDArray]:
+        """The ship's course (rad) and its rate d(course)/dt (rad/s) at time ``t``.
+
+        Derived from the velocity: ``course = atan2(v_E, v_N)`` and
+        ``d(course)/dt = (v_N a_E - v_E a_N) / v^2``. Where the ship is at rest
+        (``|v| < 1e-12 m/s``) the velocity defines no course: this default returns course 0
+        (North) and rate 0 there; :class:`SteadyTurn` and :class:`LegSequence` override it with
+        their exact course, which stays defined at rest.
+
+        Returns
+        -------
+        course_rad, course_rate_rad_s : ndarray
+            Shape ``batch_shape`` broadcast with ``t``.
+        """
+        v_n, v_e, a_n, a_e, _ = self._state(t)
+        speed_sq = v_n**2 + v_e**2
+        moving = speed_sq > _AT_REST_M_S**2
+        course = np.where(moving, np.arctan2(v_e, v_n), 0.0)
+        rate = np.where(moving, (v_n * a_e - v_e * a_n) / np.where(moving, speed_sq, 1.0), 0.0)
+        return course, rate
+
     @property
     def harmonics(self) -> int | None:
         """Number of harmonics of ``2 pi t / period_s`` if the velocity history is exactly a
@@ -196,6 +236,16 @@ class Maneuver(ABC):
         """A sequence of legs (straight runs, turns, speed changes), optionally repeated."""
         return LegSequence(latitude_rad, speed_m_s, course_rad, tuple(legs), repeat, earth)
 
+    def with_oscillations(
+        self,
+        *,
+        rolling: Oscillation | None = None,
+        pitching: Oscillation | None = None,
+        lever_arm_m: ArrayLike,
+    ) -> ShipOscillation:
+        """This manoeuvre with rolling and/or pitching; see :class:`ShipOscillation`."""
+        return ShipOscillation(self, rolling=rolling, pitching=pitching, lever_arm_m=lever_arm_m)
+
 
 class SteadyTurn(Maneuver):
     """Constant speed and constant rate of turn (0 for a straight course); batched.
@@ -265,6 +315,11 @@ class SteadyTurn(Maneuver):
     def circulation_frequency_rad_s(self) -> NDArray:
         """omega = 2 pi / T (rad/s), Koshlyakov 1959, eq. (3.1)."""
         return np.abs(self.turn_rate_rad_s)
+
+    def course_and_rate(self, t: ArrayLike) -> tuple[NDArray, NDArray]:
+        """Exact: ``initial_course + turn_rate t`` (not reduced mod 2 pi) and ``turn_rate``."""
+        course = self.initial_course_rad + self.turn_rate_rad_s * np.asarray(t, dtype=float)
+        return course, np.broadcast_to(self.turn_rate_rad_s, course.shape).copy()
 
     def _state(self, t):
         return _leg_state(
@@ -395,7 +450,9 @@ class LegSequence(Maneuver):
     def period_s(self) -> NDArray | None:
         return np.asarray(self.duration_s) if self.repeat else None
 
-    def _state(self, t):
+    def _locate(self, t):
+        """The leg at ``t``: ``(tau, v0, c0, acc, rate, north0, cycles)``, each shaped like
+        ``t``; ``tau`` is the time since the leg's start (or since the end of the legs)."""
         tab = self._table
         t = np.asarray(t, dtype=float)
         if np.any(t < 0):
@@ -420,6 +477,320 @@ class LegSequence(Maneuver):
             n0 = np.where(after, n_end, tab["north0"][k])
         else:
             v0, c0, n0 = tab["v0"][k], tab["c0"][k], tab["north0"][k]
+        return tau, v0, c0, acc, rate, n0, cycles
+
+    def _state(self, t):
+        tau, v0, c0, acc, rate, n0, cycles = self._locate(t)
         v_n, v_e, a_n, a_e, north = _leg_state(tau, v0, c0, acc, rate)
-        cycle_north = tab["final"][2] if self.repeat else 0.0
+        cycle_north = self._table["final"][2] if self.repeat else 0.0
         return v_n, v_e, a_n, a_e, n0 + north + cycles * cycle_north
+
+    def course_and_rate(self, t: ArrayLike) -> tuple[NDArray, NDArray]:
+        """Exact: the course of the current leg (defined also at rest) and its turn rate."""
+        tau, _, c0, _, rate, _, _ = self._locate(t)
+        return np.asarray(c0 + rate * tau, dtype=float), np.asarray(rate, dtype=float)
+
+
+# Rolling and pitching -------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Oscillation:
+    """A harmonic angular oscillation of the hull, ``angle(t) = amplitude sin(2 pi t/period + phase)``.
+
+    Used for rolling (angle theta, positive with the starboard side down) and pitching (angle
+    psi, positive bow up); see :class:`ShipOscillation`.
+
+    Parameters
+    ----------
+    amplitude_rad : array_like
+        Amplitude (rad), ``0 <= amplitude < 30 deg`` (:data:`MAX_OSCILLATION_AMPLITUDE_RAD`).
+    period_s : array_like
+        Period (s), > 0.
+    phase_rad : array_like, optional
+        Phase at t = 0 (rad); default 0 (the hull upright and moving to positive angles).
+
+    Notes
+    -----
+    Arrays broadcast with each other and with the batch of the manoeuvre they are added to.
+    Scalars are stored as float, arrays as float ndarrays.
+    """
+
+    amplitude_rad: float | NDArray
+    period_s: float | NDArray
+    phase_rad: float | NDArray = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("amplitude_rad", "period_s", "phase_rad"):
+            value = np.asarray(getattr(self, name), dtype=float)
+            object.__setattr__(self, name, float(value) if value.ndim == 0 else value.copy())
+        amplitude = np.asarray(self.amplitude_rad)
+        bad = (
+            ~np.isfinite(amplitude) | (amplitude < 0) | (amplitude >= MAX_OSCILLATION_AMPLITUDE_RAD)
+        )
+        if np.any(bad):
+            raise InputError(
+                "oscillation amplitude",
+                f"got {math.degrees(float(amplitude[bad].ravel()[0])):.6g} deg",
+                "0 deg <= amplitude < 30 deg",
+                "The suspension point's motion is linearised in the angle",
+            )
+        _check_positive(np.asarray(self.period_s), "oscillation period", "s")
+        if not np.all(np.isfinite(self.phase_rad)):
+            raise InputError("oscillation phase", "not finite", "a finite angle")
+
+    def angle(self, t: ArrayLike) -> tuple[NDArray, NDArray, NDArray]:
+        """The angle (rad) and its first two time derivatives (rad/s, rad/s^2) at ``t`` (s)."""
+        omega = 2.0 * np.pi / np.asarray(self.period_s)
+        arg = omega * np.asarray(t, dtype=float) + self.phase_rad
+        sin_arg, cos_arg = np.sin(arg), np.cos(arg)
+        return (
+            self.amplitude_rad * sin_arg,
+            self.amplitude_rad * omega * cos_arg,
+            -self.amplitude_rad * omega**2 * sin_arg,
+        )
+
+
+def _divides(period_s: NDArray, oscillation_period_s: NDArray) -> NDArray:
+    """Whether ``period_s`` is a whole multiple (>= 1) of ``oscillation_period_s``, to 1e-9."""
+    ratio = period_s / oscillation_period_s
+    n = np.round(ratio)
+    return (n >= 1) & (np.abs(ratio - n) <= _PERIOD_RTOL * ratio)
+
+
+class ShipOscillation(Maneuver):
+    """A manoeuvre with rolling and/or pitching: the suspension point moves against the hull.
+
+    The suspension point sits ``lever_arm_m`` above the centre of rotation (one height for the
+    roll and the pitch axes). For small angles, rolling ``theta(t)`` displaces it to starboard
+    by ``h theta`` and pitching ``psi(t)`` displaces it forwards by ``-h psi``:
+
+    * rolling: ``theta`` > 0 with the starboard side down; a point above the roll axis then
+      moves to starboard, so the athwartship velocity (positive to starboard) is
+      ``u_s = h theta'``;
+    * pitching: ``psi`` > 0 bow up; a point above the pitch axis then moves aft, so the
+      fore-and-aft velocity (positive forwards) is ``u_f = -h psi'``.
+
+    These velocities, turned by the base manoeuvre's course ``c(t)`` into North/East, add to
+    its velocity::
+
+        v_N = v_N,base + u_f cos(c) - u_s sin(c)
+        v_E = v_E,base + u_f sin(c) + u_s cos(c)
+
+    and their time derivatives, including the course rate ``c'`` (``d(dv_N)/dt = u_f' cos c -
+    u_s' sin c - c' dv_E``, ``d(dv_E)/dt = u_f' sin c + u_s' cos c + c' dv_N``), to its
+    acceleration: this is how rolling enters the gyrocompass equations, the source of the
+    intercardinal rolling error (the horizontal accelerations of the suspension point along
+    the athwartship line; e.g. Koshlyakov, *Theory of Gyroscopic Compasses*, 1972, ch. on
+    errors in rolling). The vertical motion of the point and terms of second order in the
+    angle are not modelled. ``c`` and ``c'`` come from the base's
+    :meth:`Maneuver.course_and_rate` (the course of the velocity, exact for
+    :class:`SteadyTurn` and :class:`LegSequence`, defined also when the ship is at rest).
+
+    Latitude: the northward displacement is the base's plus ``X_N(t) - X_N(0)``, where
+    ``X_N = x_f cos(c) - x_s sin(c)`` is the northward offset of the point from the centre of
+    rotation (``x_f = -h psi``, ``x_s = h theta``). On a straight course this is exactly the
+    integral of the added ``v_N``; in a turn it differs from that integral by the offset's
+    turning, a bounded term of order ``h amplitude`` (a metre or so, ~1e-7 rad of latitude).
+
+    Parameters
+    ----------
+    base : Maneuver
+        The ship's own manoeuvre (its centre of rotation).
+    rolling, pitching : Oscillation or None
+        The oscillations; None for none.
+    lever_arm_m : array_like
+        Height h of the suspension point above the centre of rotation (m), >= 0.
+
+    Attributes
+    ----------
+    base, rolling, pitching, lever_arm_m, earth
+        As given (``earth`` is the base's).
+
+    Notes
+    -----
+    ``batch_shape`` is the broadcast of the base's and of every parameter's shape.
+    ``period_s``: see the property. With zero amplitudes (or ``h = 0``) velocity,
+    acceleration, latitude, period, harmonics and speed maxima are those of the base.
+    """
+
+    def __init__(
+        self,
+        base: Maneuver,
+        *,
+        rolling: Oscillation | None = None,
+        pitching: Oscillation | None = None,
+        lever_arm_m: ArrayLike,
+    ) -> None:
+        if not isinstance(base, Maneuver):
+            raise InputError("base", f"got {type(base).__name__}", "a Maneuver")
+        for name, value in (("rolling", rolling), ("pitching", pitching)):
+            if value is not None and not isinstance(value, Oscillation):
+                raise InputError(name, f"got {type(value).__name__}", "an Oscillation or None")
+        self.base = base
+        self.rolling = rolling
+        self.pitching = pitching
+        self.lever_arm_m = np.array(lever_arm_m, dtype=float)
+        _check_positive(self.lever_arm_m, "lever arm", "m", allow_zero=True)
+        self.earth = base.earth
+        shapes = [base.batch_shape, self.lever_arm_m.shape]
+        for osc in self._oscillations:
+            shapes += [np.shape(osc.amplitude_rad), np.shape(osc.period_s), np.shape(osc.phase_rad)]
+        try:
+            self._shape = np.broadcast_shapes(*shapes)
+        except ValueError:
+            raise InputError(
+                "oscillation parameters",
+                f"shapes {shapes} do not broadcast",
+                "arrays that broadcast with the manoeuvre's batch",
+            ) from None
+
+    @property
+    def _oscillations(self) -> tuple[Oscillation, ...]:
+        return tuple(o for o in (self.rolling, self.pitching) if o is not None)
+
+    def _active(self) -> list[tuple[Oscillation, NDArray]]:
+        """Each oscillation with the mask (``batch_shape``) of points where it moves the point."""
+        out = []
+        for osc in self._oscillations:
+            mask = np.broadcast_to(
+                (np.asarray(osc.amplitude_rad) > 0) & (self.lever_arm_m > 0), self._shape
+            )
+            if np.any(mask):
+                out.append((osc, mask))
+        return out
+
+    @property
+    def batch_shape(self) -> tuple[int, ...]:
+        return self._shape
+
+    @property
+    def latitude0_rad(self) -> NDArray:
+        return np.broadcast_to(self.base.latitude0_rad, self._shape).copy()
+
+    @property
+    def duration_s(self) -> float:
+        """The base's ``duration_s`` (a :class:`LegSequence`'s legs); AttributeError if none."""
+        return self.base.duration_s  # type: ignore[attr-defined]
+
+    def course_and_rate(self, t: ArrayLike) -> tuple[NDArray, NDArray]:
+        """The ship's course and rate: the base's (rolling does not turn the ship)."""
+        return self.base.course_and_rate(t)
+
+    def _offsets(self, t):
+        """Forward and starboard offset (m), velocity (m/s), acceleration (m/s^2) of the point."""
+        h = self.lever_arm_m
+        zero = np.zeros(np.broadcast_shapes(self._shape, np.shape(t)))
+        x_f, u_f, du_f = zero, zero, zero
+        x_s, u_s, du_s = zero, zero, zero
+        if self.rolling is not None:
+            theta, dtheta, ddtheta = self.rolling.angle(t)
+            x_s, u_s, du_s = h * theta, h * dtheta, h * ddtheta
+        if self.pitching is not None:
+            psi, dpsi, ddpsi = self.pitching.angle(t)
+            # bow up moves a point above the pitch axis aft
+            x_f, u_f, du_f = -h * psi, -h * dpsi, -h * ddpsi
+        return x_f, u_f, du_f, x_s, u_s, du_s
+
+    def _state(self, t):
+        t = np.asarray(t, dtype=float)
+        v_n, v_e, a_n, a_e, north = self.base._state(t)
+        if not self._active():
+            return v_n, v_e, a_n, a_e, north
+        course, rate = self.base.course_and_rate(t)
+        cos_c, sin_c = np.cos(course), np.sin(course)
+        x_f, u_f, du_f, x_s, u_s, du_s = self._offsets(t)
+        dv_n = u_f * cos_c - u_s * sin_c
+        dv_e = u_f * sin_c + u_s * cos_c
+        # the ship-fixed velocity turns with the course: d/dt (cos c, sin c) = c' (-sin c, cos c)
+        da_n = du_f * cos_c - du_s * sin_c - rate * dv_e
+        da_e = du_f * sin_c + du_s * cos_c + rate * dv_n
+        # northward offset of the point from the centre, relative to t = 0
+        course0, _ = self.base.course_and_rate(0.0)
+        x_f0, _, _, x_s0, _, _ = self._offsets(0.0)
+        offset_n = (x_f * cos_c - x_s * sin_c) - (x_f0 * np.cos(course0) - x_s0 * np.sin(course0))
+        return v_n + dv_n, v_e + dv_e, a_n + da_n, a_e + da_e, north + offset_n
+
+    @property
+    def period_s(self) -> NDArray | None:
+        """Period of the velocity history (s), ``batch_shape``, or None.
+
+        * no oscillation moves the point (zero amplitudes or ``h = 0``): the base's;
+        * a periodic base (finite period P): P where every oscillation period divides P (P/T a
+          whole number to 1e-9 relative), else None;
+        * a constant-velocity base (``inf``): the oscillations' common period, the smallest
+          multiple ``k T_max`` (``k <= 64``, ``T_max`` the longest oscillation period) that
+          every oscillation period divides, else None;
+        * a base that does not repeat: None.
+
+        None as soon as one batch point has no period.
+        """
+        active = self._active()
+        base = self.base.period_s
+        if not active or base is None:
+            return base
+        P = np.broadcast_to(np.asarray(base, dtype=float), self._shape)
+        periods = [np.broadcast_to(np.asarray(o.period_s), self._shape) for o, _ in active]
+        masks = [m for _, m in active]
+
+        def common(candidate):
+            ok = np.ones(self._shape, dtype=bool)
+            for T, m in zip(periods, masks, strict=True):
+                ok &= ~m | _divides(candidate, T)
+            return ok
+
+        finite = np.isfinite(P)
+        result = np.where(finite, P, np.inf)
+        ok = np.where(finite, common(np.where(finite, P, 1.0)), True)
+        longest = np.max([np.where(m, T, 0.0) for T, m in zip(periods, masks, strict=True)], axis=0)
+        pending = ~finite & (longest > 0)
+        for k in range(1, _MAX_MULTIPLE + 1):
+            if not np.any(pending):
+                break
+            found = pending & common(np.where(pending, k * longest, 1.0))
+            result = np.where(found, k * longest, result)
+            pending &= ~found
+        if not np.all(ok) or np.any(pending):
+            return None
+        return result
+
+    @property
+    def harmonics(self) -> int | None:
+        """Exact for a :class:`SteadyTurn` base, else None.
+
+        With period P (:attr:`period_s`) and ``n_k = P / T_k``: on a turn ``c(t)`` is linear
+        and the velocity ``R(c(t)) (v + u(t))`` has ``1 + max n_k`` harmonics; on a straight
+        course ``max n_k``. The largest over the batch.
+        """
+        active = self._active()
+        if not active:
+            return self.base.harmonics
+        period = self.period_s
+        if period is None or not isinstance(self.base, SteadyTurn):
+            return None
+        turning = np.broadcast_to(self.base.turn_rate_rad_s != 0, self._shape)
+        most = np.where(turning, 1, 0)
+        for osc, mask in active:
+            n = np.round(period / np.broadcast_to(np.asarray(osc.period_s), self._shape))
+            most = np.maximum(most, np.where(mask, n + turning, 0))
+        return int(np.max(most))
+
+    def speed_maxima(self, samples: int = 512) -> tuple[NDArray, NDArray]:
+        """Sampled over one period, or the legs' duration (else 64 longest oscillation periods)
+        when the history does not repeat, with at least 64 samples per shortest oscillation
+        period; the base's own when no oscillation moves the point."""
+        active = self._active()
+        if not active:
+            return self.base.speed_maxima(samples)
+        shortest = float(min(np.min(np.asarray(o.period_s)) for o, _ in active))
+        longest = float(max(np.max(np.asarray(o.period_s)) for o, _ in active))
+        # no period (or inf where a point has no oscillation): the legs, else many oscillations
+        span = float(getattr(self.base, "duration_s", 0.0) or _MAX_MULTIPLE * longest)
+        period = self.period_s
+        period = np.broadcast_to(np.asarray(span if period is None else period), self._shape)
+        period = np.where(np.isfinite(period), period, span)
+        n = max(
+            int(samples), math.ceil(_SAMPLES_PER_OSCILLATION * float(np.max(period)) / shortest)
+        )
+        t = np.linspace(0.0, 1.0, n + 1)[:-1].reshape((-1,) + (1,) * period.ndim) * period
+        v_n, v_e = self.velocity(t)
+        east = self.earth.equatorial_speed_m_s * np.cos(self.latitude0_rad) + v_e
+        return np.max(np.hypot(v_n, v_e), axis=0), np.max(np.hypot(east, v_n), axis=0)

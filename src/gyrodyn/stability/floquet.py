@@ -15,7 +15,8 @@ every point meets ``rtol``. ``tr A`` is integrated alongside, so that the invari
 from __future__ import annotations
 
 import enum
-from collections.abc import Callable
+import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -35,6 +36,49 @@ __all__ = [
 
 MatrixFunction = Callable[[NDArray], NDArray]
 _METHODS: dict[str, Tableau] = {"dopri5": DORMAND_PRINCE_54, "auto": DORMAND_PRINCE_54}
+
+
+# Helpers of the results' __repr__ and to_xarray (shared with stability.solve) --------------
+def _batch_dims(shape: tuple[int, ...], dims: Sequence[str] | None) -> tuple[str, ...]:
+    """Names of the batch axes: the caller's, or ``point_0``, ``point_1``, ..."""
+    if dims is None:
+        return tuple(f"point_{k}" for k in range(len(shape)))
+    dims = tuple(dims)
+    if len(dims) != len(shape):
+        raise InputError(
+            "dims", f"got {len(dims)} names {dims!r}", f"{len(shape)} names for batch shape {shape}"
+        )
+    return dims
+
+
+def _batch_text(shape: tuple[int, ...]) -> str:
+    """``"single point"`` or ``"batch shape (2, 3), 6 points"``."""
+    if shape == ():
+        return "single point"
+    return f"batch shape {shape}, {math.prod(shape)} points"
+
+
+def _code_counts(codes: ArrayLike, members: Sequence[enum.Enum]) -> str:
+    """``"OK 5, MAX_STEPS 1"``: how many points carry each code (index into ``members``)."""
+    codes = np.asarray(codes).ravel()
+    parts = [
+        f"{m.name} {n}" for k, m in enumerate(members) if (n := int(np.count_nonzero(codes == k)))
+    ]
+    return ", ".join(parts) or "no points"
+
+
+def _span(values: ArrayLike, unit: str = "", fmt: str = ".6g") -> str:
+    """One value, or ``"min .. max"`` of the finite values of a batch, with its unit."""
+    v = np.asarray(values, dtype=float).ravel()
+    finite = v[np.isfinite(v)]
+    suffix = f" {unit}" if unit else ""
+    if v.size == 1:
+        return f"{v[0]:{fmt}}{suffix}"
+    if finite.size == 0:
+        return "nan (no finite value)"
+    lo, hi = float(finite.min()), float(finite.max())
+    text = f"{lo:{fmt}}{suffix}" if lo == hi else f"{lo:{fmt}} .. {hi:{fmt}}{suffix}"
+    return text if finite.size == v.size else f"{text} ({v.size - finite.size} not finite)"
 
 
 class MonodromyStatus(enum.Enum):
@@ -170,6 +214,85 @@ class MonodromyResult:
 
     def statuses(self) -> NDArray:
         return np.vectorize(MonodromyStatus.from_code, otypes=[object])(self.status)
+
+    @property
+    def batch_shape(self) -> tuple[int, ...]:
+        """Shape of the batch of parameter points (``()`` for one point)."""
+        return tuple(np.shape(self.matrix)[:-2])
+
+    def __repr__(self) -> str:
+        shape = self.batch_shape
+        n = np.shape(self.matrix)[-1]
+        lines = [f"MonodromyResult(n = {n}, {_batch_text(shape)}, {self.steps} steps)"]
+        if shape == ():
+            status = self.statuses().item()
+            lines.append(f"  status: {status.name} ({status.value})")
+        else:
+            lines.append(f"  status: {_code_counts(self.status, list(MonodromyStatus))}")
+        lines.append(f"  error estimate: {_span(self.error_estimate, fmt='.2e')} (relative)")
+        lines.append(f"  Liouville residual: {_span(self.liouville_residual, fmt='.2e')}")
+        if shape == ():
+            # one point: its multipliers are cheap; a batch would need eigvals of every point
+            with np.errstate(over="ignore"):
+                modulus = np.exp(self.log_multipliers().real)
+            lines.append("  |rho|: " + ", ".join(f"{r:.6g}" for r in modulus))
+        if self.log_scale is not None and np.any(np.asarray(self.log_scale) != 0):
+            lines.append(f"  log_scale: {_span(self.log_scale)} (M = matrix exp(log_scale))")
+        return "\n".join(lines)
+
+    def to_xarray(self, dims: Sequence[str] | None = None):
+        """The monodromy matrices and checks as an ``xarray.Dataset``.
+
+        Parameters
+        ----------
+        dims : sequence of str, optional
+            Names of the batch axes; ``point_0``, ``point_1``, ... if omitted.
+
+        Returns
+        -------
+        xarray.Dataset
+            ``monodromy`` (dims ``(*dims, "row", "column")``), ``log_scale``, ``status``,
+            ``error_estimate``, ``liouville_residual``; every variable has ``units`` and
+            ``long_name``; ``steps`` is an attribute.
+        """
+        import xarray as xr
+
+        shape = self.batch_shape
+        d = _batch_dims(shape, dims)
+        log_scale = np.zeros(shape) if self.log_scale is None else self.log_scale
+        data = {
+            "monodromy": (
+                (*d, "row", "column"),
+                np.asarray(self.matrix),
+                {"units": "1", "long_name": "monodromy matrix M = X(T) (times exp(-log_scale))"},
+            ),
+            "log_scale": (
+                d,
+                np.broadcast_to(np.asarray(log_scale, dtype=float), shape),
+                {"units": "1", "long_name": "M = monodromy * exp(log_scale)"},
+            ),
+            "status": (
+                d,
+                np.asarray(self.status),
+                {
+                    "units": "1",
+                    "long_name": "integration status",
+                    "flag_values": list(range(len(MonodromyStatus))),
+                    "flag_meanings": " ".join(s.name for s in MonodromyStatus),
+                },
+            ),
+            "error_estimate": (
+                d,
+                np.asarray(self.error_estimate, dtype=float),
+                {"units": "1", "long_name": "estimated relative error of M (max-norm)"},
+            ),
+            "liouville_residual": (
+                d,
+                np.asarray(self.liouville_residual, dtype=float),
+                {"units": "1", "long_name": "|det M - exp(int tr A)| / exp(int tr A)"},
+            ),
+        }
+        return xr.Dataset(data, attrs={"steps": int(self.steps)})
 
 
 def _max_abs(x: NDArray) -> NDArray:

@@ -2,13 +2,24 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
 from gyrodyn.errors import InputError
-from gyrodyn.stability.floquet import LinearPeriodicSystem, MonodromyResult, monodromy, propagate
+from gyrodyn.stability.floquet import (
+    LinearPeriodicSystem,
+    MonodromyResult,
+    MonodromyStatus,
+    _batch_dims,
+    _batch_text,
+    _code_counts,
+    _span,
+    monodromy,
+    propagate,
+)
 from gyrodyn.stability.lyapunov import (
     ReciprocalVerdict,
     boundary_distance,
@@ -137,6 +148,140 @@ class FloquetSolution:
     def verdicts(self) -> NDArray:
         """Verdicts as :class:`ReciprocalVerdict` members."""
         return verdicts(self.verdict)
+
+    @property
+    def batch_shape(self) -> tuple[int, ...]:
+        """Shape of the batch of parameter points (``()`` for one point)."""
+        return tuple(np.shape(self.A1))
+
+    def __repr__(self) -> str:
+        shape = self.batch_shape
+        name = self.system.name or "linear periodic system"
+        lines = [f"FloquetSolution({name}; {_batch_text(shape)})"]
+        lines.append(f"  period T: {_span(self.system.period_s, 's')}")
+        if shape == ():
+            v = self.verdicts().item()
+            status = self.monodromy.statuses().item()
+            lines += [
+                f"  verdict: {v.name} ({v.value})",
+                "  multipliers: " + ", ".join(f"{r:.6g}" for r in self.multipliers),
+                "  |rho|: " + ", ".join(f"{abs(r):.6g}" for r in self.multipliers),
+                f"  A1 = {float(self.A1):.10g}, A2 = {float(self.A2):.10g} (Lyapunov (3.9)-(3.10));"
+                f" boundary distance {float(self.boundary_distance):.4g}",
+                f"  growth rate: {float(self.growth_rate):.6g} 1/s",
+                f"  monodromy: {status.name}, error estimate "
+                f"{float(self.monodromy.error_estimate):.2e}, {self.monodromy.steps} steps",
+            ]
+        else:
+            lines += [
+                f"  verdicts: {_code_counts(self.verdict, list(ReciprocalVerdict))}",
+                f"  max |rho|: {_span(np.abs(self.multipliers[..., 0]))}",
+                f"  A1: {_span(self.A1)}; A2: {_span(self.A2)}",
+                f"  growth rate: {_span(self.growth_rate, '1/s')}",
+                f"  monodromy: {_code_counts(self.monodromy.status, list(MonodromyStatus))}; error "
+                f"estimate {_span(self.monodromy.error_estimate, fmt='.2e')}",
+            ]
+        return "\n".join(lines)
+
+    def to_xarray(self, dims: Sequence[str] | None = None):
+        """The solution as an ``xarray.Dataset``.
+
+        Parameters
+        ----------
+        dims : sequence of str, optional
+            Names of the batch axes; ``point_0``, ``point_1``, ... if omitted.
+
+        Returns
+        -------
+        xarray.Dataset
+            Per point: ``T`` (the period), ``A1``, ``A2``, ``boundary_distance``, ``verdict`` (codes,
+            with ``flag_meanings``), ``growth_rate``, the residuals, and the monodromy data of
+            :meth:`MonodromyResult.to_xarray`; per point and multiplier (dim ``multiplier``,
+            by decreasing modulus): ``multiplier_real``, ``multiplier_imag``,
+            ``multiplier_abs``, ``multiplier_angle``. Every variable has ``units`` and
+            ``long_name``.
+        """
+        import xarray as xr
+
+        shape = self.batch_shape
+        d = _batch_dims(shape, dims)
+        dm = (*d, "multiplier")
+        rho = np.asarray(self.multipliers)
+        one = "1"
+        data = {
+            "T": (
+                d,
+                np.broadcast_to(np.asarray(self.system.period_s, dtype=float), shape),
+                {"units": "s", "long_name": "period of A(t)"},
+            ),
+            "multiplier_real": (dm, rho.real, {"units": one, "long_name": "Re rho"}),
+            "multiplier_imag": (dm, rho.imag, {"units": one, "long_name": "Im rho"}),
+            "multiplier_abs": (dm, np.abs(rho), {"units": one, "long_name": "|rho|"}),
+            "multiplier_angle": (dm, np.angle(rho), {"units": "rad", "long_name": "arg rho"}),
+            "A1": (d, np.asarray(self.A1), {"units": one, "long_name": "Lyapunov's A1 (3.9)"}),
+            "A2": (d, np.asarray(self.A2), {"units": one, "long_name": "Lyapunov's A2 (3.10)"}),
+            "boundary_distance": (
+                d,
+                np.asarray(self.boundary_distance),
+                {"units": one, "long_name": "signed distance to the boundary of (3.8), > 0 inside"},
+            ),
+            "verdict": (
+                d,
+                np.asarray(self.verdict),
+                {
+                    "units": one,
+                    "long_name": "Lyapunov verdict (3.8)",
+                    "flag_values": list(range(len(ReciprocalVerdict))),
+                    "flag_meanings": " ".join(v.name for v in ReciprocalVerdict),
+                },
+            ),
+            "growth_rate": (
+                d,
+                np.asarray(self.growth_rate),
+                {"units": "1/s", "long_name": "max log|rho| / T (0 on the stable side)"},
+            ),
+            "reciprocity_residual": (
+                d,
+                np.asarray(self.reciprocity_residual),
+                {"units": one, "long_name": "reciprocity residual of det(rho I - M)"},
+            ),
+            "symplecticity_residual": (
+                d,
+                np.asarray(self.symplecticity_residual),
+                {"units": one, "long_name": "symplecticity residual of M (nan: no form known)"},
+            ),
+        }
+        coords = {
+            "multiplier": (
+                "multiplier",
+                np.arange(rho.shape[-1]),
+                {"units": one, "long_name": "multiplier index, by decreasing |rho|"},
+            )
+        }
+        ds = xr.Dataset(data, coords=coords, attrs={"system": self.system.name})
+        return ds.merge(self.monodromy.to_xarray(d), combine_attrs="no_conflicts")
+
+    def plot(self, *, ax=None, title: str | None = None):
+        """The multipliers against the unit circle (:func:`gyrodyn.plotting.floquet.plot_multipliers`).
+
+        One marker set per point (a legend for up to 10 points); returns ``(fig, ax)``.
+        """
+        # plotting is a higher layer: imported here, so that stability never needs matplotlib
+        from gyrodyn.plotting.floquet import plot_multipliers
+
+        rows = np.asarray(self.multipliers).reshape(-1, np.shape(self.multipliers)[-1])
+        codes = np.asarray(self.verdict).ravel()
+        names = [v.name for v in ReciprocalVerdict]
+        if self.batch_shape == ():
+            labels = [names[int(codes[0])]]
+        elif rows.shape[0] <= 10:
+            idx = np.ndindex(self.batch_shape)
+            labels = [f"point {i}: {names[int(c)]}" for i, c in zip(idx, codes, strict=True)]
+        else:
+            labels = None
+        return plot_multipliers(
+            rows, labels=labels, ax=ax, title=title or self.system.name or None
+        )
 
 
 def solve_floquet(

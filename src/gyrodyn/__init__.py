@@ -1,0 +1,138 @@
+"""gyrodyn: dynamics, stability and drift of gyroscopic instruments on moving bases.
+
+Gyrocompasses on manoeuvring ships (Koshlyakov 1959), gyro-horizon-compasses (Merkin 1961)
+and gimbaled gyroscopes (Kuzmina 1985), with the stability of their linear periodic
+equations by Floquet theory. Every quantity is in SI units, and every model is batched over
+arrays of parameter points.
+
+Main entry points
+-----------------
+Ship motion (:mod:`gyrodyn.scenarios`)
+    :class:`Maneuver` (``Maneuver.circulation``, ``Maneuver.sequence`` of :class:`Leg`),
+    :func:`load_scenario` for a TOML voyage; the Earth is :data:`EARTH` (:class:`Earth`).
+Instruments (:mod:`gyrodyn.models`)
+    :class:`TwoRotorGyrocompass` and :func:`two_rotor_system` (its linear periodic
+    equations); :class:`Gyroframe` and :func:`simulate_gyroframe`; :class:`GimbalGyroscope`.
+Stability (:mod:`gyrodyn.stability`)
+    :class:`LinearPeriodicSystem`, :func:`solve_floquet` (multipliers, Lyapunov's invariants
+    and verdict: a :class:`FloquetSolution`), :func:`floquet_monodromy`.
+Analyses (:mod:`gyrodyn.analysis`)
+    :func:`analyze_two_rotor`, :func:`analyze_gimbal_drift`, :func:`turn_rate_limits`.
+Charts (:mod:`gyrodyn.sweep`)
+    :class:`TwoRotorChart` and :func:`run_chart`: stability charts over two parameter axes.
+
+Results print a short summary, and offer ``.to_xarray()`` (named, unit-annotated
+variables) and ``.plot()``. Bad input raises :class:`InputError`, naming the parameter and
+its allowed range.
+
+Example
+-------
+>>> import math
+>>> from gyrodyn import Maneuver, TwoRotorGyrocompass, solve_floquet, two_rotor_system
+>>> compass = TwoRotorGyrocompass.koshlyakov1959()
+>>> ship = Maneuver.circulation(math.radians(80), 15.4, 240.0, initial_course_rad=0.0)
+>>> sol = solve_floquet(two_rotor_system(compass, ship, form="full"))
+>>> bool(sol.stable)
+True
+
+Everything here is imported on first use (PEP 562), so ``import gyrodyn`` stays fast and
+loads none of SymPy, xarray, Matplotlib or Numba.
+"""
+
+from __future__ import annotations
+
+import importlib
+from importlib.metadata import PackageNotFoundError, version
+
+try:
+    __version__ = version("gyrodyn")
+except PackageNotFoundError:  # running from a source tree that is not installed
+    __version__ = "0+unknown"
+
+#: The subpackages (and the two top-level modules), importable as ``gyrodyn.<name>``.
+_SUBMODULES = (
+    "analysis",
+    "bounds",
+    "constants",
+    "errors",
+    "models",
+    "plotting",
+    "report",
+    "reproduce",
+    "scenarios",
+    "stability",
+    "sweep",
+    "symbolic",
+    "units",
+)
+
+#: Public name -> the module that defines it (imported on first access).
+_EXPORTS = {
+    # constants, errors
+    "EARTH": "gyrodyn.constants.earth",
+    "Earth": "gyrodyn.constants.earth",
+    "KNOT_M_S": "gyrodyn.constants.earth",
+    "ApproximationWarning": "gyrodyn.errors",
+    "GyrodynWarning": "gyrodyn.errors",
+    "InputError": "gyrodyn.errors",
+    "TuningWarning": "gyrodyn.errors",
+    # stability
+    "FloquetSolution": "gyrodyn.stability.solve",
+    "FloquetVerdict": "gyrodyn.stability.verdict",
+    "LinearPeriodicSystem": "gyrodyn.stability.floquet",
+    "MonodromyResult": "gyrodyn.stability.floquet",
+    "MonodromyStatus": "gyrodyn.stability.floquet",
+    "ReciprocalVerdict": "gyrodyn.stability.lyapunov",
+    "floquet_monodromy": "gyrodyn.stability.solve",
+    "max_amplification": "gyrodyn.stability.solve",
+    "solve_floquet": "gyrodyn.stability.solve",
+    # scenarios
+    "Leg": "gyrodyn.scenarios.ship",
+    "LegSequence": "gyrodyn.scenarios.ship",
+    "Maneuver": "gyrodyn.scenarios.ship",
+    "Scenario": "gyrodyn.scenarios.file",
+    "ScenarioError": "gyrodyn.scenarios.file",
+    "SteadyTurn": "gyrodyn.scenarios.ship",
+    "load_scenario": "gyrodyn.scenarios.file",
+    # models
+    "GimbalGyroscope": "gyrodyn.models.gimbal_gyroscope",
+    "Gyroframe": "gyrodyn.models.gyroframe",
+    "GyroframeTrajectory": "gyrodyn.models.gyroframe",
+    "HighLatitudeCompass": "gyrodyn.models.two_rotor_gyrocompass",
+    "TrihedronMotion": "gyrodyn.models.gyroframe",
+    "TwoRotorGyrocompass": "gyrodyn.models.two_rotor_gyrocompass",
+    "simulate_gyroframe": "gyrodyn.models.gyroframe",
+    "two_rotor_system": "gyrodyn.models.two_rotor_gyrocompass",
+    # analysis
+    "GimbalDrift": "gyrodyn.analysis.gimbal_drift",
+    "TurnRateLimits": "gyrodyn.analysis.gyroframe",
+    "TwoRotorFloquet": "gyrodyn.analysis.two_rotor",
+    "analyze_gimbal_drift": "gyrodyn.analysis.gimbal_drift",
+    "analyze_two_rotor": "gyrodyn.analysis.two_rotor",
+    "turn_rate_limits": "gyrodyn.analysis.gyroframe",
+    # sweep
+    "Axis": "gyrodyn.sweep.grid",
+    "TwoRotorChart": "gyrodyn.sweep.chart",
+    "run_chart": "gyrodyn.sweep.chart",
+}
+
+__all__ = sorted([*_SUBMODULES, *_EXPORTS])
+
+
+def __getattr__(name: str):
+    """Import a public name or subpackage on first access (PEP 562)."""
+    if name in _EXPORTS:
+        value = getattr(importlib.import_module(_EXPORTS[name]), name)
+    elif name in _SUBMODULES:
+        value = importlib.import_module(f"{__name__}.{name}")
+    else:
+        raise AttributeError(
+            f"module 'gyrodyn' has no attribute {name!r}; the public names are listed in "
+            "gyrodyn.__all__ (more in the subpackages, e.g. gyrodyn.stability.__all__)"
+        )
+    globals()[name] = value  # cache: later lookups skip __getattr__
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})

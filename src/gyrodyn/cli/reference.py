@@ -1,0 +1,76 @@
+"""The CLI reference (``docs/cli.md``), generated from the CLI itself.
+
+Every command's ``--help`` page, in command order, as one Markdown document:
+``gyrodyn reference --out docs/cli.md`` (``make docs``) writes it.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+
+import typer
+from typer.testing import CliRunner
+
+__all__ = ["cli_reference", "command_paths"]
+
+_WIDTH = 100
+
+
+def command_paths(app: typer.Typer) -> Iterator[tuple[tuple[str, ...], object]]:
+    """Every visible command of ``app``, groups first, depth first, as (path, command)."""
+    root = typer.main.get_command(app)
+
+    def walk(path, cmd):
+        yield path, cmd
+        # duck-typed: newer Typer releases carry their own copy of click's classes
+        for name, sub in getattr(cmd, "commands", {}).items():
+            if not sub.hidden:
+                yield from walk((*path, name), sub)
+
+    yield from walk((), root)
+
+
+def cli_reference(app: typer.Typer, prog: str = "gyrodyn") -> str:
+    """The Markdown text of the CLI reference.
+
+    Parameters
+    ----------
+    app : typer.Typer
+        The application (``gyrodyn.cli.main.app``).
+    prog : str
+        The program name shown in the usage lines.
+    """
+    runner = CliRunner()
+    env = {"NO_COLOR": "1", "TERM": "dumb", "COLUMNS": str(_WIDTH)}
+    parts = [
+        f"# `{prog}` command-line reference",
+        "",
+        f"Generated from the CLI itself by `{prog} reference --out docs/cli.md` (`make docs`);",
+        "do not edit by hand. Every command prints a table by default and one JSON object with",
+        "`--json`; bad input exits with code 2 and one line naming the parameter.",
+        "",
+    ]
+    saved = os.environ.get("COLUMNS")
+    try:
+        for path, cmd in command_paths(app):
+            res = runner.invoke(
+                app, [*path, "--help"], prog_name=prog, env=env, terminal_width=_WIDTH
+            )
+            if res.exit_code != 0:
+                raise RuntimeError(f"{prog} {' '.join(path)} --help failed: {res.output}")
+            title = " ".join((prog, *path))
+            summary = (cmd.help or "").strip().split("\n\n")[0].replace("\n", " ")
+            parts += [f"{'#' * min(2 + len(path), 4)} `{title}`", ""]
+            if summary:
+                parts += [summary, ""]
+            parts += [
+                "```text",
+                *(line.rstrip() for line in res.output.strip().splitlines()),
+                "```",
+                "",
+            ]
+    finally:
+        if saved is not None:
+            os.environ["COLUMNS"] = saved
+    return "\n".join(parts)
