@@ -92,6 +92,8 @@ _EXPORTS = {
     "Maneuver": "gyrodyn.scenarios.ship",
     "Scenario": "gyrodyn.scenarios.file",
     "ScenarioError": "gyrodyn.scenarios.file",
+    "Oscillation": "gyrodyn.scenarios.ship",
+    "ShipOscillation": "gyrodyn.scenarios.ship",
     "SteadyTurn": "gyrodyn.scenarios.ship",
     "load_scenario": "gyrodyn.scenarios.file",
     # models
@@ -101,7 +103,9 @@ _EXPORTS = {
     "HighLatitudeCompass": "gyrodyn.models.two_rotor_gyrocompass",
     "TrihedronMotion": "gyrodyn.models.gyroframe",
     "TwoRotorGyrocompass": "gyrodyn.models.two_rotor_gyrocompass",
+    "TwoRotorTrajectory": "gyrodyn.models.two_rotor_gyrocompass",
     "simulate_gyroframe": "gyrodyn.models.gyroframe",
+    "simulate_two_rotor": "gyrodyn.models.two_rotor_gyrocompass",
     "two_rotor_system": "gyrodyn.models.two_rotor_gyrocompass",
     # analysis
     "GimbalDrift": "gyrodyn.analysis.gimbal_drift",

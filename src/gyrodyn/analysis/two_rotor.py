@@ -40,8 +40,8 @@ class TwoRotorFloquet:
         inside = bool(hl.first_approximation().in_band)
         lines = [
             f"TwoRotorFloquet(form {self.form!r}: latitude {math.degrees(self.latitude_rad):.6g}"
-            f" deg, speed {self.speed_m_s:.6g} m/s, circulation T = {self.period_s:.6g} s,"
-            f" initial course {math.degrees(self.initial_course_rad):.6g} deg)",
+            f" deg, speed {self.speed_m_s:.6g} m/s, T = {self.period_s:.6g} s,"
+            f" course {math.degrees(self.initial_course_rad):.6g} deg)",
             f"  verdict: {v.name} ({v.value})",
             "  multipliers: " + ", ".join(f"{r:.6g}" for r in sol.multipliers),
             "  |rho|: " + ", ".join(f"{abs(r):.6g}" for r in sol.multipliers),

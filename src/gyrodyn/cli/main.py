@@ -17,6 +17,7 @@ import typer
 from rich.console import Console
 from rich.markup import escape
 
+import gyrodyn.cli.two_rotor  # noqa: F401 (registers the command)
 from gyrodyn.cli.chart import chart_app
 from gyrodyn.cli.common import fail
 from gyrodyn.cli.gimbal import drift_app

@@ -410,6 +410,41 @@ class GyroframeTrajectory:
         """W = V - V(equilibrium) (J) along the trajectory."""
         return self.frame.perturbation_energy_J(self.state, self.v_m_s, self.omega_rad_s)
 
+    def __repr__(self) -> str:
+        n = int(np.size(self.t_s))
+        t_end = float(self.t_s[-1]) if n else 0.0
+        lines = [
+            f"GyroframeTrajectory({self.description or 'voyage'}: {n} samples over "
+            f"{t_end:.6g} s, status {self.status.name})",
+            f"  {self.message}",
+            f"  frame: H = {self.frame.H_N_m_s:.6g} N m s, m = {self.frame.mass_kg:.6g} kg, "
+            f"l = {self.frame.arm_m:.6g} m, spring scale {self.frame.spring_scale:.6g}",
+        ]
+        if n:
+            deg = np.degrees(self.state)
+            dev = deg[:, 3] - np.degrees(self.eps0_rad)
+            peak = np.max(np.abs(deg[:, :3]), axis=0)
+            lines += [
+                "  max |alpha|, |beta|, |gamma|: " + ", ".join(f"{x:.4g}" for x in peak) + " deg",
+                f"  max |eps - eps0|: {float(np.max(np.abs(dev))):.4g} deg "
+                f"(eps0 {_range_text(np.degrees(self.eps0_rad))} deg)",
+                f"  v: {_range_text(self.v_m_s)} m/s, omega: {_range_text(self.omega_rad_s)} rad/s",
+                "  final state (alpha, beta, gamma, eps): "
+                + ", ".join(f"{x:.6g}" for x in deg[-1])
+                + " deg",
+            ]
+        return "\n".join(lines)
+
+    def plot(self, *, title: str | None = None):
+        """Time histories (:func:`gyrodyn.plotting.gyroframe.plot_gyroframe_trajectory`).
+
+        Returns ``(fig, axes)``: frame angles, eps - eps0, omega against nu, W = V - V(eq).
+        """
+        # plotting is a higher layer: imported here, so that models never needs matplotlib
+        from gyrodyn.plotting.gyroframe import plot_gyroframe_trajectory
+
+        return plot_gyroframe_trajectory(self, title=title)
+
     def to_xarray(self):
         """The histories as an ``xarray.Dataset`` with units and sources in attrs."""
         import xarray as xr
@@ -449,7 +484,15 @@ class GyroframeTrajectory:
             "message": self.message,
             "voyage": self.description,
         }
-        return xr.Dataset(data, coords={"t": ("t", self.t_s, {"units": "s"})}, attrs=attrs)
+        return xr.Dataset(
+            data, coords={"t": ("t", self.t_s, {"units": "s", "long_name": "time"})}, attrs=attrs
+        )
+
+
+def _range_text(values: NDArray) -> str:
+    """``"x"`` for a constant history, ``"min .. max"`` otherwise."""
+    lo, hi = float(np.min(values)), float(np.max(values))
+    return f"{lo:.6g}" if lo == hi else f"{lo:.6g} .. {hi:.6g}"
 
 
 def simulate_gyroframe(

@@ -23,6 +23,13 @@ derivation from (1.2), as well as (3.7) and (4.5), give ``ctg(phi)``, which is u
 (4.4) and Omega = a_N / (R u cos(phi)) (4.3), i.e. ``-mu omega sin(omega t)`` on the
 circulation started North.
 
+Coefficients and simulation
+---------------------------
+:func:`two_rotor_coefficients` builds A(t) of any form on any manoeuvre, periodic or not;
+:func:`two_rotor_system` wraps it for Floquet analysis of a periodic one, and
+:func:`simulate_two_rotor` integrates the perturbed motion ``x' = A(t) x`` along a voyage
+(:class:`TwoRotorTrajectory`).
+
 Hamiltonian structure
 ---------------------
 For every Omega(t) and p(t) the matrices of both (1.2) and (2.3) satisfy
@@ -664,7 +671,12 @@ def _coefficients(
                 return darboux_rate_rad_s(phi0, v_n, v_e, a_n, a_e, e)
 
             def A(t):
-                return tuned_matrix(phi0, e.rate_rad_s, nu2, compass.p2(sin2_of(t)), Omega_of(t))
+                v_n, v_e = motion.velocity(t)
+                a_n, a_e = motion.acceleration(t)
+                V = absolute_speed_m_s(phi0, v_n, v_e, e)
+                sin2 = 1.0 - (V / e.equatorial_speed_m_s) ** 2
+                Omega = darboux_rate_rad_s(phi0, v_n, v_e, a_n, a_e, e)
+                return tuned_matrix(phi0, e.rate_rad_s, nu2, compass.p2(sin2), Omega)
 
             name = "Koshlyakov 1959 (2.3) with (3.4)/(3.5)"
             harmonics = None
@@ -685,6 +697,8 @@ def _coefficients(
         )
         d_ratio = d[..., :, None] / d[..., None, :]
 
+        # A(t) evaluates the kinematics once per call; the functions beside it are for
+        # diagnostics along a whole time grid.
         def lat_of(t):
             return motion.latitude_rad(t) if track_latitude else phi0
 
@@ -702,7 +716,14 @@ def _coefficients(
             return darboux_rate_rad_s(lat, v_n, v_e, a_n, a_e, e)
 
         def A(t):
-            return full_matrix(compass, sin2_of(t), Omega_of(t)) * d_ratio
+            lat = lat_of(t)
+            v_n, v_e = motion.velocity(t)
+            a_n, a_e = motion.acceleration(t)
+            V = absolute_speed_m_s(lat, v_n, v_e, e)
+            sin2 = 1.0 - compass.cos_eps0(V) ** 2
+            return (
+                full_matrix(compass, sin2, darboux_rate_rad_s(lat, v_n, v_e, a_n, a_e, e)) * d_ratio
+            )
 
         name = "Koshlyakov 1959 (1.2), full"
         harmonics = None
@@ -998,6 +1019,9 @@ class TwoRotorTrajectory:
 
 def _breakpoints(maneuver: Maneuver, duration_s: float) -> NDArray:
     """Times in (0, duration_s) where A(t) may have a corner: the starts of the legs."""
+    base = getattr(maneuver, "base", None)
+    if isinstance(base, Maneuver):  # e.g. rolling on top of a voyage: the voyage's corners
+        return _breakpoints(base, duration_s)
     if not isinstance(maneuver, LegSequence):
         return np.empty(0)  # a steady turn: A(t) is analytic
     ends = np.cumsum([leg.duration_s for leg in maneuver.legs])

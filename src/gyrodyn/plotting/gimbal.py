@@ -126,6 +126,8 @@ def plot_bound_band(ds):
         )  # fmt: skip
     ax.set_ylabel(r"$\alpha-\alpha^\circ$ (mrad)")
     ax.legend(loc="lower left", fontsize="small")
+    if node.any():
+        _inset_at_end(ax, t, exact, x2, lo, hi, node, ds, pub)
     ax = axes[1]
     err = np.abs(exact - x2) * _URAD_PER_RAD
     ax.semilogy(t[1:], np.maximum(err[1:], 1e-12), color="k", lw=1.0, label=r"$|\alpha-X_2|$")
@@ -154,6 +156,36 @@ def plot_bound_band(ds):
     return fig, axes
 
 
+def _inset_at_end(ax, t, exact, x2, lo, hi, node, ds, pub) -> None:
+    """Zoom on the last bound time, where the enclosures are compared (mrad)."""
+    k = np.flatnonzero(node)[-1]
+    span = t[-1] - t[0]
+    inset = ax.inset_axes((0.66, 0.58, 0.32, 0.38))
+    near = t >= t[k] - 0.06 * span
+    inset.plot(t[near], exact[near] * _MRAD_PER_RAD, color="k", lw=1.2)
+    inset.plot(t[near], x2[near] * _MRAD_PER_RAD, color="C3", lw=0.8, ls="--")
+    inset.errorbar(
+        t[k], (lo[k] + hi[k]) / 2 * _MRAD_PER_RAD, yerr=(hi[k] - lo[k]) / 2 * _MRAD_PER_RAD,
+        fmt="none", ecolor="C2", elinewidth=2.0, capsize=3,
+    )  # fmt: skip
+    ylo, yhi = lo[k], hi[k]
+    if pub.any():
+        plo = ds["alpha_published_lower"].values[pub]
+        phi = ds["alpha_published_upper"].values[pub]
+        inset.errorbar(
+            t[pub] + 0.012 * span, (plo + phi) / 2 * _MRAD_PER_RAD,
+            yerr=(phi - plo) / 2 * _MRAD_PER_RAD, fmt="none", ecolor="C1", elinewidth=2.0,
+            capsize=3,
+        )  # fmt: skip
+        ylo, yhi = min(ylo, plo.min()), max(yhi, phi.max())
+    pad = 0.1 * (yhi - ylo)
+    inset.set_ylim((ylo - pad) * _MRAD_PER_RAD, (yhi + pad) * _MRAD_PER_RAD)
+    inset.set_xlim(t[k] - 0.06 * span, t[k] + 0.03 * span)
+    inset.tick_params(labelsize="x-small")
+    inset.set_title(f"near t = {t[k]:.3f} ms: t (ms), alpha - alpha0 (mrad)", fontsize="x-small")
+    inset.grid(True, lw=0.3)
+
+
 def _draw_rates(axes, labels, value, lower, upper, published) -> None:
     """Points with interval bars, one row per estimate, on each of ``axes`` (rad/s)."""
     y = np.arange(len(labels))[::-1]
@@ -171,22 +203,33 @@ def _draw_rates(axes, labels, value, lower, upper, published) -> None:
         ax.grid(True, axis="x", lw=0.3)
         ax.set_xlabel("drift rate (1/s, i.e. rad/s)")
     axes[0].set_yticks(y, labels)
+    for k in range(len(labels)):
+        text = f"[{lower[k]:.4f}, {upper[k]:.4f}]" if math.isfinite(lower[k]) else f"{value[k]:.4f}"
+        axes[0].annotate(
+            text, (value[k], y[k]), xytext=(0, 7), textcoords="offset points", ha="center",
+            fontsize="x-small",
+        )  # fmt: skip
 
 
 def _rates_figure(labels, value, lower, upper, published, title):
     import matplotlib.pyplot as plt
 
     value, lower, upper = (np.asarray(v, dtype=float) for v in (value, lower, upper))
+    zoom = any(published)  # without printed values there is nothing wide to zoom past
     fig, axes = plt.subplots(
-        1, 2, sharey=True, figsize=(10.0, 0.45 * len(labels) + 1.8), constrained_layout=True,
-        gridspec_kw={"width_ratios": (1.0, 1.0)},
+        1, 2 if zoom else 1, sharey=True, squeeze=False, constrained_layout=True,
+        figsize=(10.0 if zoom else 7.0, 0.5 * len(labels) + 1.8),
     )  # fmt: skip
+    axes = axes[0]
     _draw_rates(axes, labels, value, lower, upper, published)
+    if not zoom:
+        fig.suptitle(title, fontsize="medium")
+        return fig, axes
     axes[0].set_title("all estimates", fontsize="small")
     # the right panel zooms on our own estimates (the published enclosure is 8 times wider)
     ours = [k for k in range(len(labels)) if not published[k]]
     ends = np.concatenate(
-        [value[ours], lower[ours][np.isfinite(lower[ours])], upper[ours][np.isfinite(upper[ours])]]
+        [value, lower[ours][np.isfinite(lower[ours])], upper[ours][np.isfinite(upper[ours])]]
     )
     pad = 0.08 * (ends.max() - ends.min() or 1.0)
     axes[1].set_xlim(ends.min() - pad, ends.max() + pad)
@@ -232,9 +275,8 @@ def plot_gimbal_drift(ds):
     Returns
     -------
     fig : matplotlib.figure.Figure
-    axes : ndarray of 2 Axes
-        The estimates (drift rate in rad/s), full and zoomed (identical when nothing is
-        published alongside).
+    axes : ndarray of 1 Axes
+        The estimates (drift rate in rad/s).
     """
 
     def v(name):

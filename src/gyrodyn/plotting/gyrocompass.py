@@ -77,6 +77,7 @@ def plot_two_rotor_chart(ds):
     ax : matplotlib.axes.Axes
     """
     import matplotlib.pyplot as plt
+    from matplotlib.collections import QuadMesh
 
     from gyrodyn.plotting.chart import plot_stability_chart
 
@@ -87,6 +88,10 @@ def plot_two_rotor_chart(ds):
     )
     fig, ax = plot_stability_chart(ds, mark=mark, title=title)
     fig.set_size_inches(10.0, 5.5)
+    for artist in ax.collections:
+        if isinstance(artist, QuadMesh):
+            # one bitmap instead of ~10^4 SVG paths (2 MB): the contours stay vectors
+            artist.set_rasterized(True)
     legend = ax.get_legend()
     handles = list(legend.legend_handles)
     labels = [t.get_text() for t in legend.get_texts()]
@@ -97,10 +102,17 @@ def plot_two_rotor_chart(ds):
         handles.append(plt.Line2D([], [], marker="D", color="k", fillstyle="none",
                                   linestyle="none", markersize=8))  # fmt: skip
         labels.append("contrast point in a band")
-    # contour styles of plot_stability_chart: its boundaries of (3.8)
-    for ls, text in (("-", "A1^2 = 4(A2 - 2) (Krein)"), ("--", "rho = +1"), (":", "rho = -1")):
-        handles.append(plt.Line2D([], [], color="k", lw=0.8, linestyle=ls))
-        labels.append(text)
+    # the boundaries of (3.8) that plot_stability_chart contours (where a margin changes sign)
+    contours = (
+        ("margin_krein", "-", "A1^2 = 4(A2 - 2) (Krein collision)"),
+        ("margin_plus_one", "--", "A2 + 2 + 2 A1 = 0 (rho = +1)"),
+        ("margin_minus_one", ":", "A2 + 2 - 2 A1 = 0 (rho = -1)"),
+    )
+    for var, ls, text in contours:
+        values = np.ma.masked_invalid(ds[var].values)
+        if values.count() and values.min() < 0 < values.max():
+            handles.append(plt.Line2D([], [], color="k", lw=0.8, linestyle=ls))
+            labels.append(text)
     ax.legend(handles, labels, loc="upper left", bbox_to_anchor=(1.02, 1.0),
               borderaxespad=0.0, fontsize="small")  # fmt: skip
     return fig, ax

@@ -44,6 +44,8 @@ table { border-collapse: collapse; width: 100%; font-size: 0.85rem; }
 th, td { border: 1px solid #ccc; padding: 0.25rem 0.4rem; vertical-align: top; }
 th { background: #f0f0f0; text-align: left; }
 td.num { font-family: monospace; white-space: nowrap; }
+td.expr { font-family: monospace; font-size: 0.75rem; max-width: 22rem; overflow-wrap: anywhere; }
+.scroll { overflow-x: auto; }
 td.ok { color: #176317; font-weight: bold; } td.fail { color: #b00020; font-weight: bold; }
 .cite { color: #555; font-style: italic; } .note { color: #555; font-size: 0.8rem; }
 figure { display: inline-block; vertical-align: top; max-width: 34rem; margin: 1rem 1rem 0 0; }
@@ -52,7 +54,10 @@ figure img { max-width: 100%; height: auto; } figcaption { font-size: 0.85rem; }
 
 
 def _cell(value) -> str:
-    return escape(_fmt(value, limit=240, digits=10))
+    text = _fmt(value, limit=240, digits=10)
+    # a formula or an array wraps inside its column; a number stays on one line
+    kind = "num" if len(text) <= 28 else "expr"
+    return f"<td class='{kind}'>{escape(text)}</td>"
 
 
 def _checks_table(checks: list[dict]) -> str:
@@ -71,14 +76,17 @@ def _checks_table(checks: list[dict]) -> str:
             + (f"<div class='note'>{escape(note)}</div>" if note else "")
             + "</td>"
             f"<td>{escape(str(ch['equation']))}</td>"
-            f"<td class='num'>{_cell(ch['published'])}</td>"
-            f"<td class='num'>{_cell(ch['computed'])}</td>"
+            f"{_cell(ch['published'])}"
+            f"{_cell(ch['computed'])}"
             f"<td class='num'>{'-' if rd is None else f'{rd:.1e}'}</td>"
             f"<td class='{'ok' if ok else 'fail'}'>{'ok' if ok else 'FAIL'}</td>"
             f"<td class='note'>{escape(str(ch.get('tolerance', '')))}</td>"
             "</tr>"
         )
-    return f"<table><thead><tr>{head}</tr></thead><tbody>{''.join(rows)}</tbody></table>"
+    return (
+        f"<div class='scroll'><table><thead><tr>{head}</tr></thead>"
+        f"<tbody>{''.join(rows)}</tbody></table></div>"
+    )
 
 
 def _figure(fig) -> str:

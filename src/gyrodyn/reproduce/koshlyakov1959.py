@@ -741,7 +741,9 @@ FIGURES: tuple = (
         "30 kn, T = 4 min, sect. 4) by the simplified form (4.5) and the full equations "
         "(1.2): all four on the unit circle, stable by (3.8). For contrast, a circulation "
         "of 18 min at the same speed, inside an instability band: a complex quadruple "
-        "off the circle.",
+        "off the circle. Computed from the printed Pl, s, 2B, whose p^2 is 4.8 % above the "
+        "printed one (see the discrepancy note), so A1, A2 differ from (4.18) in the "
+        "second decimal.",
         compute_multipliers,
         plot_multiplier_cases,
     ),

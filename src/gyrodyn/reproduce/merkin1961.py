@@ -21,6 +21,7 @@ import sympy as sp
 
 from gyrodyn.analysis.gyroframe import turn_rate_limits
 from gyrodyn.constants.earth import KNOT_M_S
+from gyrodyn.errors import InputError
 from gyrodyn.models.gyroframe import Gyroframe, TrihedronMotion, simulate_gyroframe
 from gyrodyn.models.gyroframe_derivation import (
     SYMBOLS,
@@ -28,12 +29,22 @@ from gyrodyn.models.gyroframe_derivation import (
     quadratic_form,
     sylvester_conditions,
 )
+from gyrodyn.plotting.gyroframe import plot_damped_response, plot_first_integral
 from gyrodyn.reproduce.checks import Check
+from gyrodyn.reproduce.figures import Figure
 from gyrodyn.scenarios.kinematics import gyroframe_trihedron
 from gyrodyn.scenarios.ship import Leg, Maneuver
 from gyrodyn.symbolic.simplify import trig_equal
 
-__all__ = ["MISPRINTS", "OPERATING_POINT", "printed_formulas", "reproduce_merkin1961"]
+__all__ = [
+    "FIGURES",
+    "MISPRINTS",
+    "OPERATING_POINT",
+    "damped_response_dataset",
+    "first_integral_dataset",
+    "printed_formulas",
+    "reproduce_merkin1961",
+]
 
 CITATION = (
     "D. R. Merkin, Ob ustoichivosti dvizheniya giroramy (On the stability of motion of a "
@@ -569,5 +580,311 @@ def _reproduce(frame: Gyroframe) -> dict:
     }
 
 
+# Figures of the reproduction page ----------------------------------------------------------
+
+#: Initial offsets (alpha, beta, gamma, delta) of the undamped figure (rad): finite, so that
+#: the azimuth swings by some 27 deg and the conservation of V is tested beyond linear theory.
+FIRST_INTEGRAL_OFFSETS_RAD = (0.01, 0.01, 0.01, 0.01)
+#: Initial offsets of the damped figure (rad): small, so that the unstable run (omega = 2 nu)
+#: stays clear of the singular eps = 90 deg over the plotted 3.5 h.
+DAMPED_OFFSETS_RAD = (1e-4, 1e-4, 1e-4, 1e-4)
+#: Dissipation of sect. 7 on every coordinate, as a fraction of the gyroscopic coefficient
+#: 2H cos(eps0) (the value of the numeric check above).
+DAMPING_FRACTION = 0.05
+#: omega / nu of the two damped runs (the values of the numeric check above).
+DAMPED_OMEGA_OVER_NU = {"below": 0.5, "above": 2.0}
+
+
+def _steady_motion(frame: Gyroframe) -> tuple[float, float]:
+    """Absolute speed v (m/s) and trihedron rate omega (rad/s) at ``OPERATING_POINT``.
+
+    Eqs. (4.3), (4.6) for a ship steaming East on a parallel: both are constant.
+    """
+    op = OPERATING_POINT
+    lat = math.radians(op["latitude_deg"])
+    v_ship = op["speed_kn"] * KNOT_M_S
+    course = math.radians(op["course_deg"])
+    v_m_s, _, _, omega_rad_s = (
+        float(x)
+        for x in gyroframe_trihedron(
+            lat, v_ship * math.cos(course), v_ship * math.sin(course), 0.0, 0.0, frame.earth
+        )
+    )
+    return v_m_s, omega_rad_s
+
+
+def _frame_attrs(frame: Gyroframe, v_m_s: float) -> dict:
+    return {
+        "H_N_m_s": frame.H_N_m_s,
+        "mass_kg": frame.mass_kg,
+        "arm_m": frame.arm_m,
+        "damping_N_m_s": list(frame.damping_N_m_s),
+        "v_m_s": v_m_s,
+        "nu_rad_s": float(frame.nu_rad_s(v_m_s)),
+        "eps0_deg": math.degrees(float(frame.eps0_rad(v_m_s))),
+        "operating_point": (
+            f"{OPERATING_POINT['latitude_deg']:g} deg N, {OPERATING_POINT['speed_kn']:g} kn, "
+            f"course {OPERATING_POINT['course_deg']:g} deg"
+        ),
+    }
+
+
+def first_integral_dataset(
+    frame: Gyroframe | None = None,
+    *,
+    periods: float = 10.0,
+    n_output: int = 2001,
+    rtol: float = 1e-10,
+    atol: float = 1e-13,
+):
+    """The first integral V (3.2) along an undamped trajectory on a steady motion (sect. 6).
+
+    The frame starts from ``FIRST_INTEGRAL_OFFSETS_RAD`` off the horizon-compass motion, with
+    v and omega of ``OPERATING_POINT`` (constant, omega < nu), and is integrated with DOP853.
+
+    Parameters
+    ----------
+    frame : Gyroframe, optional
+        Undamped frame; the default instrument if omitted.
+    periods : float
+        Duration in Schuler periods 2 pi / nu (6.7); 10 periods (about 14 h) cover one beat
+        of the two modes at nu - omega and nu + omega.
+    n_output : int
+        Number of output times.
+    rtol, atol : float
+        Integrator tolerances (rad); stored in the attrs, the tests bound V's drift by them.
+
+    Returns
+    -------
+    xarray.Dataset
+        Over ``t`` (s, shape (n_output,)): ``alpha``, ``beta``, ``gamma``,
+        ``epsilon_minus_epsilon0`` (deg), ``W`` = V - V(equilibrium) (J, (3.3)),
+        ``V_minus_V0`` = V(t) - V(0) (J) and ``V_relative_variation`` = (V(t) - V(0)) / W(0).
+        V(t) - V(0) is evaluated as W(t) - W(0): V itself carries the constant -m v^2/2
+        (about -3e5 J), which would bury the variation in rounding.
+    """
+    import xarray as xr
+
+    frame = Gyroframe() if frame is None else frame
+    if any(frame.damping_N_m_s):
+        raise InputError(
+            "frame",
+            f"damping {frame.damping_N_m_s} N m s",
+            "an undamped frame: V (3.2) is an integral only without dissipation (sect. 6)",
+        )
+    v_m_s, omega_rad_s = _steady_motion(frame)
+    nu_rad_s = float(frame.nu_rad_s(v_m_s))
+    tr = simulate_gyroframe(
+        frame,
+        TrihedronMotion.steady(v_m_s, omega_rad_s),
+        periods * 2 * math.pi / nu_rad_s,
+        offsets_rad=FIRST_INTEGRAL_OFFSETS_RAD,
+        n_output=n_output,
+        rtol=rtol,
+        atol=atol,
+    )
+    deg = np.degrees(tr.state[:, :3])
+    W = tr.perturbation_energy_J
+    dims = ("t",)
+    data = {
+        "alpha": (dims, deg[:, 0], {"units": "deg", "long_name": "azimuth alpha of the frame"}),
+        "beta": (dims, deg[:, 1], {"units": "deg", "long_name": "tilt beta about the node"}),
+        "gamma": (dims, deg[:, 2], {"units": "deg", "long_name": "tilt gamma about frame y"}),
+        "epsilon_minus_epsilon0": (
+            dims,
+            np.degrees(tr.state[:, 3] - tr.eps0_rad),
+            {"units": "deg", "long_name": "gyro angle offset delta = eps - eps0, (6.1)"},
+        ),
+        "W": (
+            dims,
+            W,
+            {"units": "J", "long_name": "perturbation energy W = V - V(equilibrium), (3.3)"},
+        ),
+        "V_minus_V0": (
+            dims,
+            W - W[0],
+            {"units": "J", "long_name": "V(t) - V(0), first integral (3.2), (6.4)"},
+        ),
+        "V_relative_variation": (
+            dims,
+            (W - W[0]) / W[0],
+            {"units": "1", "long_name": "(V(t) - V(0)) / W(0)"},
+        ),
+    }
+    attrs = {
+        "title": "First integral V along the undamped gyroframe on a steady motion",
+        "source": "Merkin 1961, eqs. (3.2), (6.4); precession equations (4.17)",
+        **_frame_attrs(frame, v_m_s),
+        "omega_rad_s": omega_rad_s,
+        "omega_over_nu": omega_rad_s / nu_rad_s,
+        "offsets_rad": list(FIRST_INTEGRAL_OFFSETS_RAD),
+        "method": "DOP853",
+        "rtol": rtol,
+        "atol": atol,
+        "status": tr.status.name,
+        "message": tr.message,
+    }
+    t = ("t", tr.t_s, {"units": "s", "long_name": "time"})
+    return xr.Dataset(data, coords={"t": t}, attrs=attrs)
+
+
+def _pad(a: np.ndarray, n: int) -> np.ndarray:
+    # a run stopped at a singular configuration: NaN after the stop
+    out = np.full((n, *a.shape[1:]), np.nan)
+    out[: a.shape[0]] = a
+    return out
+
+
+def damped_response_dataset(
+    frame: Gyroframe | None = None,
+    *,
+    duration_s: float = 3.5 * 3600.0,
+    n_output: int = 1401,
+    rtol: float = 1e-10,
+    atol: float = 1e-13,
+):
+    """Damped frame (sect. 7) from a small offset, at omega below and above nu (6.6)-(6.7).
+
+    Both runs use v of ``OPERATING_POINT``, the dissipation ``DAMPING_FRACTION`` times
+    2H cos(eps0) on all four coordinates and the initial offsets ``DAMPED_OFFSETS_RAD``; they
+    differ in the (constant) trihedron rate omega = ``DAMPED_OMEGA_OVER_NU`` times nu.
+
+    Parameters
+    ----------
+    frame : Gyroframe, optional
+        The instrument (its own damping is replaced); the default one if omitted.
+    duration_s : float
+        Length of both runs (s).
+    n_output : int
+        Number of output times.
+    rtol, atol : float
+        Integrator tolerances (rad).
+
+    Returns
+    -------
+    xarray.Dataset
+        Over ``case`` (``below``, ``above``) and ``t`` (s): ``alpha``, ``beta``, ``gamma``,
+        ``epsilon_minus_epsilon0``, ``deviation`` = max(|alpha|, |beta|, |gamma|) and
+        ``deviation_linear`` (the same from the linearization's solution exp(A t) x0), all in
+        deg; per case ``omega`` (rad/s), ``omega_over_nu`` (1), ``stability_margin`` (N, the
+        left side of (6.6)) and ``max_real_eigenvalue`` (1/s). A run stopped at a singular
+        configuration is NaN after the stop (``status_<case>`` in the attrs says why).
+    """
+    import xarray as xr
+
+    base = Gyroframe() if frame is None else frame
+    v_m_s, _ = _steady_motion(base)
+    nu_rad_s = float(base.nu_rad_s(v_m_s))
+    eps0_rad = float(base.eps0_rad(v_m_s))
+    damped = base.with_damping([DAMPING_FRACTION * 2 * base.H_N_m_s * math.cos(eps0_rad)] * 4)
+    cases = tuple(DAMPED_OMEGA_OVER_NU)
+    t_s = np.linspace(0.0, duration_s, int(n_output))
+    x0 = np.asarray(DAMPED_OFFSETS_RAD, dtype=float)
+    states, linear, per_case, statuses = [], [], [], {}
+    for case in cases:
+        omega_rad_s = DAMPED_OMEGA_OVER_NU[case] * nu_rad_s
+        tr = simulate_gyroframe(
+            damped,
+            TrihedronMotion.steady(v_m_s, omega_rad_s),
+            duration_s,
+            offsets_rad=DAMPED_OFFSETS_RAD,
+            n_output=n_output,
+            rtol=rtol,
+            atol=atol,
+        )
+        x = tr.state - damped.equilibrium(v_m_s)
+        states.append(_pad(x, t_s.size))
+        statuses[f"status_{case}"] = tr.message
+        lam, modes = np.linalg.eig(damped.linearization(v_m_s, omega_rad_s))
+        # x(t) = modes diag(exp(lam t)) modes^-1 x0; real for a real x0
+        x_lin = ((modes * np.exp(lam * t_s[:, None, None])) @ np.linalg.solve(modes, x0)).real
+        linear.append(x_lin)
+        per_case.append(
+            (
+                omega_rad_s,
+                omega_rad_s / nu_rad_s,
+                float(damped.stability_margin_N(v_m_s, omega_rad_s)),
+                float(lam.real.max()),
+            )
+        )
+    x = np.degrees(np.stack(states))  # (case, t, 4)
+    x_lin = np.degrees(np.stack(linear))
+    omegas_rad_s, ratio, margin_N, growth_1_s = (np.array(c) for c in zip(*per_case, strict=True))
+    dims = ("case", "t")
+    data = {
+        "alpha": (dims, x[..., 0], {"units": "deg", "long_name": "azimuth alpha of the frame"}),
+        "beta": (dims, x[..., 1], {"units": "deg", "long_name": "tilt beta about the node"}),
+        "gamma": (dims, x[..., 2], {"units": "deg", "long_name": "tilt gamma about frame y"}),
+        "epsilon_minus_epsilon0": (
+            dims,
+            x[..., 3],
+            {"units": "deg", "long_name": "gyro angle offset delta = eps - eps0, (6.1)"},
+        ),
+        "deviation": (
+            dims,
+            np.max(np.abs(x[..., :3]), axis=-1),
+            {"units": "deg", "long_name": "largest frame angle max(|alpha|, |beta|, |gamma|)"},
+        ),
+        "deviation_linear": (
+            dims,
+            np.max(np.abs(x_lin[..., :3]), axis=-1),
+            {"units": "deg", "long_name": "the same for the linearized equations, exp(A t) x0"},
+        ),
+        "omega": (
+            ("case",),
+            omegas_rad_s,
+            {"units": "rad/s", "long_name": "trihedron rate omega about the vertical (4.6)"},
+        ),
+        "omega_over_nu": (
+            ("case",),
+            ratio,
+            {"units": "1", "long_name": "omega / nu, Schuler frequency nu of (6.7)"},
+        ),
+        "stability_margin": (
+            ("case",),
+            margin_N,
+            {"units": "N", "long_name": "F - m v^2/R - m R omega^2, left side of (6.6)"},
+        ),
+        "max_real_eigenvalue": (
+            ("case",),
+            growth_1_s,
+            {"units": "1/s", "long_name": "largest real part of the damped eigenvalues"},
+        ),
+    }
+    attrs = {
+        "title": "Damped gyroframe from a small offset: omega below and above nu",
+        "source": "Merkin 1961, sect. 7 and criterion (6.6)-(6.7)",
+        **_frame_attrs(damped, v_m_s),
+        "offsets_rad": list(DAMPED_OFFSETS_RAD),
+        "damping_fraction_of_2H_cos_eps0": DAMPING_FRACTION,
+        "method": "DOP853",
+        "rtol": rtol,
+        "atol": atol,
+        **statuses,
+    }
+    coords = {
+        "case": ("case", list(cases), {"units": "1", "long_name": "omega below or above nu"}),
+        "t": ("t", t_s, {"units": "s", "long_name": "time"}),
+    }
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
 #: The figures of this paper's page (:class:`gyrodyn.reproduce.figures.Figure`).
-FIGURES: tuple = ()
+FIGURES: tuple = (
+    Figure(
+        "first_integral",
+        "The undamped gyroframe on a steady motion (20 kn East at 60 deg N, omega/nu = 0.053) "
+        "from offsets of 0.01 rad: the azimuth swings by 27 deg, yet V of (3.2), (6.4) stays "
+        "constant to the integration tolerance (bottom: (V(t) - V(0))/W(0), W = V - V(eq)).",
+        first_integral_dataset,
+        plot_first_integral,
+    ),
+    Figure(
+        "damped_response",
+        "With the damping of sect. 7 (5 % of 2H cos eps0 on every coordinate), from offsets "
+        "of 1e-4 rad: at omega = nu/2 the frame settles, at omega = 2 nu it swings up, as the "
+        "sign of (6.6) says. Dotted: the linearized solution.",
+        damped_response_dataset,
+        plot_damped_response,
+    ),
+)

@@ -9,14 +9,23 @@ from gyrodyn.scenarios.kinematics import (
     speed_deviation_rad,
     speed_deviation_rate_rad_s,
 )
-from gyrodyn.scenarios.ship import Leg, LegSequence, Maneuver, SteadyTurn
+from gyrodyn.scenarios.ship import (
+    Leg,
+    LegSequence,
+    Maneuver,
+    Oscillation,
+    ShipOscillation,
+    SteadyTurn,
+)
 
 __all__ = [
     "Leg",
     "LegSequence",
     "Maneuver",
+    "Oscillation",
     "Scenario",
     "ScenarioError",
+    "ShipOscillation",
     "SteadyTurn",
     "absolute_speed_m_s",
     "darboux_rate_rad_s",

@@ -695,20 +695,13 @@ def parse_scenario(text: str, source: str = "<string>", *, earth: Earth = EARTH)
     repeat, duration, lever_arm = _read_options(problems, data)
     has_rolling, rolling = _read_oscillation(problems, data, "rolling")
     has_pitching, pitching = _read_oscillation(problems, data, "pitching")
-    if (
-        (has_rolling or has_pitching)
-        and lever_arm is None
-        and "lever_arm" not in data.get("options", {})
-    ):
+    given = [k for k, g in (("rolling", has_rolling), ("pitching", has_pitching)) if g]
+    options = data.get("options")
+    # a lever arm that is given but bad has been reported already
+    if given and not (isinstance(options, dict) and "lever_arm" in options):
         problems.add(
             "options.lever_arm",
-            "missing (needed by "
-            + " and ".join(
-                f"[{k}]"
-                for k, given in (("rolling", has_rolling), ("pitching", has_pitching))
-                if given
-            )
-            + ")",
+            "missing (needed by " + " and ".join(f"[{k}]" for k in given) + ")",
             "the height of the suspension point above the centre of rotation, "
             "e.g. lever_arm = '3 m'",
         )

@@ -578,10 +578,10 @@ class ShipOscillation(Maneuver):
     and their time derivatives, including the course rate ``c'`` (``d(dv_N)/dt = u_f' cos c -
     u_s' sin c - c' dv_E``, ``d(dv_E)/dt = u_f' sin c + u_s' cos c + c' dv_N``), to its
     acceleration: this is how rolling enters the gyrocompass equations, the source of the
-    intercardinal rolling error (the horizontal accelerations of the suspension point along
-    the athwartship line; e.g. Koshlyakov, *Theory of Gyroscopic Compasses*, 1972, ch. on
-    errors in rolling). The vertical motion of the point and terms of second order in the
-    angle are not modelled. ``c`` and ``c'`` come from the base's
+    classical intercardinal rolling error (on an intercardinal course the athwartship
+    accelerations have both a North and an East component). The kinematics is that of a
+    point on a rigid hull to first order in the angles; the vertical motion of the point and
+    terms of second order in the angles are not modelled. ``c`` and ``c'`` come from the base's
     :meth:`Maneuver.course_and_rate` (the course of the velocity, exact for
     :class:`SteadyTurn` and :class:`LegSequence`, defined also when the ship is at rest).
 

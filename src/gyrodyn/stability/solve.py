@@ -279,9 +279,7 @@ class FloquetSolution:
             labels = [f"point {i}: {names[int(c)]}" for i, c in zip(idx, codes, strict=True)]
         else:
             labels = None
-        return plot_multipliers(
-            rows, labels=labels, ax=ax, title=title or self.system.name or None
-        )
+        return plot_multipliers(rows, labels=labels, ax=ax, title=title or self.system.name or None)
 
 
 def solve_floquet(
