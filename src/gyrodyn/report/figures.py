@@ -81,5 +81,6 @@ def render_figures(paper: str, figures: tuple[Figure, ...], out: Path) -> list[R
         finally:
             plt.close(fig)
         files = tuple(str(p.relative_to(out)) for p in (nc, csv))
-        rendered.append(RenderedFigure(f.key, f.caption, svg, files, time.perf_counter() - t0))
+        caption = f.caption_for(ds)
+        rendered.append(RenderedFigure(f.key, caption, svg, files, time.perf_counter() - t0))
     return rendered

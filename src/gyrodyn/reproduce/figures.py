@@ -31,8 +31,9 @@ class Figure:
     ----------
     key : str
         File stem of the figure's data (``data/<paper>/<key>.nc``); letters, digits, ``_``.
-    caption : str
-        One or two sentences under the figure: what is shown and which equation.
+    caption : str or callable (xarray.Dataset) -> str
+        One or two sentences under the figure: what is shown and which equation. A caption
+        that quotes computed numbers is a function of the dataset, so it cannot go stale.
     compute : callable () -> xarray.Dataset
         The data behind the figure (see the module's contract).
     plot : callable (xarray.Dataset) -> (fig, axes)
@@ -40,10 +41,14 @@ class Figure:
     """
 
     key: str
-    caption: str
+    caption: str | Callable[[Any], str]
     compute: Callable[[], Any]
     plot: Callable[[Any], tuple[Any, Any]]
 
     def __post_init__(self) -> None:
         if not self.key or not all(c.isalnum() or c == "_" for c in self.key):
             raise ValueError(f"figure key {self.key!r}: use letters, digits and '_' only")
+
+    def caption_for(self, ds) -> str:
+        """The caption of the figure drawn from ``ds``."""
+        return self.caption(ds) if callable(self.caption) else self.caption

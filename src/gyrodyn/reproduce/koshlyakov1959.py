@@ -733,6 +733,26 @@ def compute_swing_up(samples: int = 480, rtol: float = 1e-10):
     return ds
 
 
+def _chart_caption(ds) -> str:
+    unstable = np.isin(
+        np.asarray(ds["verdict"].values),
+        [v.code for v in ReciprocalVerdict if v.name.startswith("UNSTABLE")],
+    )
+    periods = np.asarray(ds["y"].values)[unstable.any(axis=1)]
+    where = (
+        f"every unstable point has a circulation period between {periods.min():.3g} and "
+        f"{periods.max():.3g} {ds['y'].attrs['units']} (the bands of parametric resonance)"
+        if periods.size
+        else "no point of the plane is unstable"
+    )
+    return (
+        f"Lyapunov's verdict (3.8) for (4.5) over ship speed and circulation period at "
+        f"{ds.attrs['latitude_deg']:g} deg; the star is the paper's point "
+        f"({ds.attrs['mark_x']:g} kn, {ds.attrs['mark_y']:g} min), the diamond the contrast "
+        f"point of the first figure; {where}."
+    )
+
+
 #: The figures of this paper's page (:class:`gyrodyn.reproduce.figures.Figure`).
 FIGURES: tuple = (
     Figure(
@@ -749,10 +769,7 @@ FIGURES: tuple = (
     ),
     Figure(
         "stability_chart",
-        "Lyapunov's verdict (3.8) for (4.5) over ship speed and circulation period at "
-        "80 deg; the star is the paper's point (30 kn, 4 min), the diamond the contrast "
-        "point of the first figure. Below 10 min the plane is stable; the bands of "
-        "parametric resonance lie at 15-27 min.",
+        _chart_caption,
         compute_stability_chart,
         plot_two_rotor_chart,
     ),

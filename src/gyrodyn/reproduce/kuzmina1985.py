@@ -13,6 +13,8 @@ import copy
 import math
 from functools import cache
 
+import numpy as np
+
 from gyrodyn.analysis.gimbal_drift import GimbalDrift, analyze_gimbal_drift
 from gyrodyn.bounds.aposteriori import remainder_bound
 from gyrodyn.bounds.successive import successive_approximations
@@ -269,7 +271,6 @@ def _trajectories() -> dict:
 
     Returns a dict of read-only arrays (rad, s): ``t_s``, ``exact``, ``terms`` (3, m).
     """
-    import numpy as np
 
     P, r = PUBLISHED, _analysis()
     gyro = GimbalGyroscope.kuzmina1985()
@@ -488,6 +489,32 @@ def drift_rates_dataset():
     )
 
 
+def _approximations_caption(ds) -> str:
+    exact = ds["alpha_exact"].values
+    e1 = float(np.max(np.abs(ds["alpha_X1"].values - exact)))
+    e2 = float(np.max(np.abs(ds["alpha_X2"].values - exact)))
+    return (
+        "alpha(t) - alpha0 of (2.1) over one period T of the first approximation (sect. 3's "
+        "example), against the partial sums X_1, X_2 of the successive approximations (1.3); "
+        "below, their errors: X_1 misses a second-order term, X_2 only the third-order one "
+        f"(largest error {e2 / e1:.2g} of X_1's)."
+    )
+
+
+def _drift_caption(ds) -> str:
+    names = [str(n) for n in ds["estimate"].values]
+    drift = dict(zip(names, ds["drift"].values.tolist(), strict=True))
+    exact = next(v for n, v in drift.items() if n.startswith("exact"))
+    mean = next(v for n, v in drift.items() if n.startswith("mean drift"))
+    return (
+        "Drift rates in 1/s at sect. 3's example: the exact (alpha(T) - alpha0)/T, our "
+        "rigorous enclosure (2.8) and the published one (3.2), the second approximation "
+        "alpha^(2)(T)/T, the mean drift over the true nutation period, and Magnus's value "
+        f"(ours and printed). Over T the drift is {exact / mean:.1f} times the mean drift: the "
+        "first-order oscillation has not closed at T (see the explanation)."
+    )
+
+
 def _figures() -> tuple:
     from gyrodyn.plotting.gimbal import plot_alpha_approximations, plot_bound_band, plot_drift_rates
     from gyrodyn.reproduce.figures import Figure
@@ -495,10 +522,7 @@ def _figures() -> tuple:
     return (
         Figure(
             "alpha_approximations",
-            "alpha(t) - alpha0 of (2.1) over one period T of the first approximation (beta0 = 30 "
-            "deg, alpha'0 = 8 1/s), against the partial sums X_1, X_2 of the successive "
-            "approximations (1.3); below, their errors: X_1 misses a second-order term, X_2 only "
-            "the third-order one (about 30 times smaller).",
+            _approximations_caption,
             alpha_approximations_dataset,
             plot_alpha_approximations,
         ),
@@ -515,11 +539,7 @@ def _figures() -> tuple:
         ),
         Figure(
             "drift_rates",
-            "Drift rates in 1/s at sect. 3's example: the exact (alpha(T) - alpha0)/T, our "
-            "rigorous enclosure (2.8) and the published one (3.2), the second approximation "
-            "alpha^(2)(T)/T, the mean drift over the true nutation period, and Magnus's value "
-            "(ours and printed). Over T the drift is about three times the mean drift: the "
-            "first-order oscillation has not closed at T (see the explanation).",
+            _drift_caption,
             drift_rates_dataset,
             plot_drift_rates,
         ),

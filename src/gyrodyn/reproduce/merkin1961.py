@@ -869,21 +869,39 @@ def damped_response_dataset(
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
+def _first_integral_caption(ds) -> str:
+    swing_deg = float(np.nanmax(np.abs(ds["alpha"].values)))  # the dataset is in deg
+    drift = float(np.nanmax(np.abs(ds["V_relative_variation"].values)))
+    return (
+        f"The undamped gyroframe on a steady motion ({ds.attrs['operating_point']}, "
+        f"omega/nu = {ds.attrs['omega_over_nu']:.2g}) from offsets of "
+        f"{ds.attrs['offsets_rad'][0]:g} rad: the azimuth swings by {swing_deg:.0f} deg, yet V "
+        f"of (3.2), (6.4) stays constant to {drift:.1e} of W(0) (bottom: (V(t) - V(0))/W(0), "
+        f"W = V - V(eq); integration rtol {ds.attrs['rtol']:g})."
+    )
+
+
+def _damped_caption(ds) -> str:
+    ratio = [f"{float(r):.2g}" for r in ds["omega_over_nu"].values]
+    return (
+        f"With the damping of sect. 7 ({100 * ds.attrs['damping_fraction_of_2H_cos_eps0']:g} % "
+        f"of 2H cos eps0 on every coordinate), from offsets of {ds.attrs['offsets_rad'][0]:g} "
+        f"rad: at omega/nu = {ratio[0]} the frame settles, at omega/nu = {ratio[1]} it swings "
+        "up, as the sign of (6.6) says. Dotted: the linearized solution."
+    )
+
+
 #: The figures of this paper's page (:class:`gyrodyn.reproduce.figures.Figure`).
 FIGURES: tuple = (
     Figure(
         "first_integral",
-        "The undamped gyroframe on a steady motion (20 kn East at 60 deg N, omega/nu = 0.053) "
-        "from offsets of 0.01 rad: the azimuth swings by 27 deg, yet V of (3.2), (6.4) stays "
-        "constant to the integration tolerance (bottom: (V(t) - V(0))/W(0), W = V - V(eq)).",
+        _first_integral_caption,
         first_integral_dataset,
         plot_first_integral,
     ),
     Figure(
         "damped_response",
-        "With the damping of sect. 7 (5 % of 2H cos eps0 on every coordinate), from offsets "
-        "of 1e-4 rad: at omega = nu/2 the frame settles, at omega = 2 nu it swings up, as the "
-        "sign of (6.6) says. Dotted: the linearized solution.",
+        _damped_caption,
         damped_response_dataset,
         plot_damped_response,
     ),
