@@ -31,3 +31,19 @@ def scipy_monodromy(A, period, method="DOP853", rtol=1e-12, atol=1e-14):
         atol=atol,
     )
     return sol.y[:, -1].reshape(n, n)
+
+
+_ARTIFACTS: list[str] = []
+
+
+@pytest.fixture
+def keep_artifact():
+    """Register a file kept after the run (e.g. a screenshot); listed at the end of the run."""
+    return _ARTIFACTS.append
+
+
+def pytest_terminal_summary(terminalreporter):
+    if _ARTIFACTS:
+        terminalreporter.section("test artifacts")
+        for path in _ARTIFACTS:
+            terminalreporter.write_line(path)

@@ -77,7 +77,7 @@ return Array.from(document.querySelectorAll('figure')).map(f => {
 """
 
 
-def test_every_figure_loads_with_nonzero_size(report, browser):
+def test_every_figure_loads_with_nonzero_size(report, browser, keep_artifact):
     """All figures of all three papers decode (naturalWidth > 0) and occupy space on the page;
     each paper's section has the figures its manifest lists; the screenshot is kept."""
     manifest = json.loads((report / "manifest.json").read_text())
@@ -107,7 +107,7 @@ def test_every_figure_loads_with_nonzero_size(report, browser):
     path = ARTIFACTS / "reproduction.png"
     path.write_bytes(base64.b64decode(shot["data"]))
     assert path.stat().st_size > 10_000
-    print(f"\nscreenshot of the reproduction page: {path}")
+    keep_artifact(f"screenshot of the reproduction page: {path}")
 
 
 def test_data_links_resolve(report, browser):

@@ -113,3 +113,17 @@ def test_simulate_bad_scenario_lists_every_problem(tmp_path):
     assert res.exit_code == 2
     for needle in ("latitude", "speed", "duration"):
         assert needle in res.output
+
+
+def test_scenario_errors_keep_table_names(tmp_path):
+    """A problem message that names a TOML table ([rolling]) reaches the terminal intact: the
+    CLI must not read the brackets as console markup."""
+    path = tmp_path / "bad.toml"
+    path.write_text(
+        '[start]\nlatitude = "70 deg"\nspeed = "15 kn"\ncourse = "45 deg"\n'
+        '[[legs]]\nkind = "straight"\nduration = "5 min"\n'
+        '[rolling]\namplitude = "10 deg"\nperiod = "8 s"\n'
+    )
+    res = CliRunner().invoke(app, ["simulate", "gyroframe", "--scenario", str(path)])
+    assert res.exit_code == 2
+    assert "lever_arm" in res.output and "[rolling]" in res.output

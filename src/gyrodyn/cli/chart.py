@@ -141,7 +141,13 @@ def chart_two_rotor(
 
         point = {k: v for k, v in DEFAULTS.items()}
         mark = None
-        if ax.name in point and ay.name in point:
+        # the star is the paper's point: only where every fixed parameter is the paper's too
+        paper_plane = all(
+            np.allclose(chart.values(k), v, rtol=1e-12, atol=0)
+            for k, v in point.items()
+            if k not in (ax.name, ay.name)
+        )
+        if paper_plane and ax.name in point and ay.name in point:
             from gyrodyn.sweep.grid import display_values
 
             mark = (

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 
 from gyrodyn.errors import InputError
 
@@ -12,5 +13,8 @@ __all__ = ["fail"]
 
 def fail(exc: InputError) -> None:
     """Print ``exc`` as one line on stderr and exit with code 2 (no traceback)."""
-    Console(stderr=True, soft_wrap=True).print(f"[red]error:[/] {exc}", highlight=False)
+    # escaped: messages name TOML tables like [rolling], which rich would take for markup
+    Console(stderr=True, soft_wrap=True).print(
+        f"[red]error:[/] {escape(str(exc))}", highlight=False
+    )
     raise typer.Exit(code=2)

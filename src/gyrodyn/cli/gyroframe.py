@@ -178,13 +178,15 @@ def simulate_gyroframe_cmd(
     fig, _ = plot_gyroframe_trajectory(run)
     fig.savefig(out / "gyroframe.png", dpi=110)
     files.append(str(out / "gyroframe.png"))
-    tilt = float(np.degrees(np.max(np.abs(run.state[:, :3]))))
+    tilt = float(np.degrees(np.max(np.abs(run.state[:, 1:3]))))  # beta, gamma
+    azimuth = float(np.degrees(np.max(np.abs(run.state[:, 0]))))
     omega_over_nu = float(np.max(np.abs(run.omega_rad_s) / frame.nu_rad_s(run.v_m_s)))
     summary = {
         "status": run.status.name,
         "message": run.message,
         "duration_s": float(run.t_s[-1]),
         "max_tilt_deg": tilt,
+        "max_azimuth_deg": azimuth,
         "max_omega_over_nu": omega_over_nu,
         "files": files,
     }
@@ -193,7 +195,10 @@ def simulate_gyroframe_cmd(
     else:
         c = Console()
         c.print(f"{run.message}; t = {summary['duration_s']:.6g} s")
-        c.print(f"max |alpha, beta, gamma| = {tilt:.4g} deg; max |omega|/nu = {omega_over_nu:.3g}")
+        c.print(
+            f"max |alpha| = {azimuth:.4g} deg, max |beta, gamma| = {tilt:.4g} deg; "
+            f"max |omega|/nu = {omega_over_nu:.3g}"
+        )
         c.print("wrote " + ", ".join(files))
     if run.status.name != "COMPLETED":
         raise typer.Exit(code=3)

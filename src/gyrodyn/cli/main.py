@@ -181,7 +181,9 @@ def floquet_two_rotor(
     except InputError as exc:
         fail(exc)
     for w in {str(w.message) for w in caught}:
-        Console(stderr=True, soft_wrap=True).print(f"[yellow]warning:[/] {w}", highlight=False)
+        Console(stderr=True, soft_wrap=True).print(
+            f"[yellow]warning:[/] {escape(w)}", highlight=False
+        )
     _emit(result.to_dict(), as_json, floquet_table)
 
 

@@ -10,6 +10,7 @@ from typing import Annotated
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
 from gyrodyn.cli.common import fail
@@ -144,7 +145,9 @@ def simulate_two_rotor_cmd(
         fail(exc)
     warned = sorted({str(w.message) for w in caught if issubclass(w.category, GyrodynWarning)})
     for w in warned:
-        Console(stderr=True, soft_wrap=True).print(f"[yellow]warning:[/] {w}", highlight=False)
+        Console(stderr=True, soft_wrap=True).print(
+            f"[yellow]warning:[/] {escape(w)}", highlight=False
+        )
 
     import matplotlib
 

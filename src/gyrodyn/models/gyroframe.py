@@ -472,6 +472,12 @@ class GyroframeTrajectory:
                 self.first_integral_J,
                 {"units": "J", "long_name": "first integral V = Pi - T0 - R0 (3.2)"},
             ),
+            # V carries -m v^2/2 (about 1e5 J): its variation is lost in rounding; W is not
+            "W": (
+                ("t",),
+                self.perturbation_energy_J,
+                {"units": "J", "long_name": "perturbation energy W = V - V(equilibrium), (6.4)"},
+            ),
         }
         attrs = {
             "model": "gyroframe, Merkin 1961 (PMM 25), Fig. 2",

@@ -52,8 +52,8 @@ def floquet_monodromy(
     Fourier form of A(t); refused if A(t) is not a trigonometric polynomial (to rtol) with at
     most 64 harmonics. ``"auto"``: Taylor when A(t) is resolved by ``AUTO_MAX_HARMONICS``,
     32 or ``MAX_HARMONICS`` harmonics (probed in turn), else the batched Runge-Kutta engine
-    (:func:`monodromy`). Any other value is
-    passed to :func:`monodromy` (``"dop54"``...).
+    (:func:`monodromy`). ``"dopri5"`` goes to :func:`monodromy` directly (the Runge-Kutta
+    engine, for A(t) with corners, such as leg sequences).
     """
     if method in ("auto", "taylor") and system.harmonics is not None and system.harmonics <= 64:
         trig = TrigPolynomialSystem.from_function(

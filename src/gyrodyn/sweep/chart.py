@@ -405,6 +405,9 @@ def _dataset(chart: TwoRotorChart, grid: dict[str, np.ndarray]):
         "margin_minus_one": (dims, minus.reshape(ny, nx), {"long_name": "A2 + 2 - 2 A1: rho = -1 boundary"}),
         "boundary_distance": (dims, distance.reshape(ny, nx), {"long_name": "signed distance in (A1, A2) to the boundary of (3.8), > 0 inside"}),
     }  # fmt: skip
+    for _, _, var_attrs in data_vars.values():
+        if "flag_values" not in var_attrs:  # CF: flag variables carry meanings, not units
+            var_attrs.setdefault("units", "1")
     coords = {
         "x": ("x", chart.x.display, {"units": chart.x.parameter.display_unit,
                                      "long_name": chart.x.parameter.long_name,
