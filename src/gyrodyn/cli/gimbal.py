@@ -30,9 +30,30 @@ def drift_gimbal(
     D: Annotated[str, typer.Option("--D", help="D = C1 - A - A1.")] = "0 gf*cm*s^2",
     pieces: Annotated[int, typer.Option(help="Subintervals of the rigorous integrals.")] = 400,
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
+    validated: Annotated[
+        bool,
+        typer.Option(
+            "--validated",
+            help="Also guaranteed (ball-arithmetic) enclosures of the drift over T and of the "
+            "mean drift.",
+        ),
+    ] = False,
+    prec: Annotated[
+        int, typer.Option(help="Starting working precision of --validated (bits).")
+    ] = 53,
+    beta0_range: Annotated[
+        str | None,
+        typer.Option(
+            help="With --validated: enclose the mean drift for every beta0 in LO:HI, e.g. "
+            "29deg:31deg."
+        ),
+    ] = None,
+    max_pieces: Annotated[int, typer.Option(help="Most pieces of the --beta0-range box.")] = 128,
 ) -> None:
     """Exact drift over T, Kuzmina's rigorous bound (2.8), the second approximation, the mean
-    drift over the true nutation period, and the Magnus drift (Kuzmina 1985)."""
+    drift over the true nutation period, and the Magnus drift (Kuzmina 1985). With
+    --validated, guaranteed enclosures of the drift over T and of the mean drift, as [lo, hi]
+    decimal strings rounded outward."""
     from gyrodyn.analysis.gimbal_drift import analyze_gimbal_drift
     from gyrodyn.models.gimbal_gyroscope import GimbalGyroscope
     from gyrodyn.units import parse_quantity
@@ -49,12 +70,17 @@ def drift_gimbal(
         b0 = parse_quantity(beta0, "angle", "--beta0")
         ad0 = parse_quantity(alpha_rate0, "angular_rate", "--alpha-rate0")
         bd0 = parse_quantity(beta_rate0, "angular_rate", "--beta-rate0")
+        if beta0_range is not None and not validated:
+            raise InputError("--beta0-range", "given without --validated", "add --validated")
+        box = None if beta0_range is None else _parse_range(beta0_range)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # quadrature cross-checks report their own accuracy
             result = analyze_gimbal_drift(gyro, b0, ad0, bd0, pieces=pieces)
+        out = result.to_dict()
+        if validated:
+            out.update(_validated(gyro, b0, ad0, bd0, prec, box, max_pieces))
     except InputError as exc:
         fail(exc)
-    out = result.to_dict()
     if as_json:
         typer.echo(json.dumps(out, indent=2, allow_nan=False))
         return
@@ -72,7 +98,77 @@ def drift_gimbal(
         ("mean drift over the true period", f"{out['mean_drift']:.6g} 1/s"),
         ("Magnus drift", f"{out['magnus_drift']:.6g} 1/s"),
     ]  # fmt: skip
+    if validated:
+
+        def show(pair):
+            return "none" if pair is None else f"[{pair[0]}, {pair[1]}]"
+
+        rows += [
+            ("(alpha(T) - alpha0)/T, guaranteed", show(out["drift_over_T_enclosure"]) + " 1/s"),
+            ("mean drift, guaranteed", show(out["mean_drift_enclosure"]) + " 1/s"),
+            ("working precision", f"{out['precision_bits']} bits ({out['validated']['status']})"),
+        ]
+        if "beta0_range" in out:
+            r = out["beta0_range"]
+            rows.append(
+                (
+                    f"mean drift for beta0 in [{r['beta0_deg'][0]:.6g}, {r['beta0_deg'][1]:.6g}]"
+                    " deg",
+                    show(r["mean_drift_enclosure"]) + f" 1/s ({r['pieces']} pieces)",
+                )
+            )
     for k, v in rows:
         table.add_row(k, v)
     Console().print(table)
     Console().print(out["explanation"], highlight=False)
+
+
+def _parse_range(text: str) -> tuple[float, float]:
+    """``"29deg:31deg"`` -> (lo, hi) in rad; InputError if malformed or reversed."""
+    from gyrodyn.units import parse_quantity
+
+    parts = text.split(":")
+    if len(parts) != 2:
+        raise InputError("--beta0-range", f"got {text!r}", "LO:HI, e.g. 29deg:31deg")
+    lo = parse_quantity(parts[0].strip(), "angle", "--beta0-range")
+    hi = parse_quantity(parts[1].strip(), "angle", "--beta0-range")
+    if not lo < hi:
+        raise InputError(
+            "--beta0-range", f"{text!r} is empty or reversed", "LO < HI, e.g. 29deg:31deg"
+        )
+    return lo, hi
+
+
+def _validated(gyro, b0, ad0, bd0, prec, box, max_pieces) -> dict:
+    """The keys that ``--validated`` adds (a contract): ``drift_over_T_enclosure``,
+    ``mean_drift_enclosure`` ([lo, hi] decimal strings rounded outward, 1/s),
+    ``precision_bits``; the full result under ``validated``, a box under ``beta0_range``."""
+    from gyrodyn.analysis.gimbal_validated import validated_gimbal_drift
+
+    if not 16 <= prec <= 4096:
+        raise InputError("--prec", f"got {prec}", "16 to 4096 bits")
+    if not 1 <= max_pieces <= 100_000:
+        raise InputError("--max-pieces", f"got {max_pieces}", "1 to 100000")
+    v = validated_gimbal_drift(gyro, b0, ad0, bd0, prec=prec, max_prec=max(424, prec))
+    d = v.to_dict()
+    out = {
+        "drift_over_T_enclosure": d["drift_over_T_enclosure"],
+        "mean_drift_enclosure": d["mean_drift_enclosure"],
+        "precision_bits": d["precision_bits"],
+        "validated": d,
+    }
+    if box is not None:
+        vb = validated_gimbal_drift(
+            gyro, box, ad0, bd0, prec=prec, max_prec=max(424, prec), max_pieces=max_pieces
+        )
+        db = vb.to_dict()
+        out["beta0_range"] = {
+            "beta0_deg": db["beta0_deg"],
+            "mean_drift_enclosure": db["mean_drift_enclosure"],
+            "true_period_enclosure": db["true_period_enclosure"],
+            "pieces": db["pieces"],
+            "precision_bits": db["precision_bits"],
+            "seconds": db["seconds"],
+            "status": db["status"],
+        }
+    return out

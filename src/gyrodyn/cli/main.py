@@ -18,6 +18,7 @@ from rich.console import Console
 from rich.markup import escape
 
 import gyrodyn.cli.two_rotor  # noqa: F401 (registers the command)
+from gyrodyn.cli.certify import certify_app
 from gyrodyn.cli.chart import chart_app
 from gyrodyn.cli.common import fail
 from gyrodyn.cli.gimbal import drift_app
@@ -39,6 +40,7 @@ app.add_typer(derive_app, name="derive")
 app.add_typer(simulate_app, name="simulate")
 app.add_typer(drift_app, name="drift")
 app.add_typer(chart_app, name="chart")
+app.add_typer(certify_app, name="certify")
 
 JsonFlag = Annotated[bool, typer.Option("--json", help="Print one JSON object instead of a table.")]
 

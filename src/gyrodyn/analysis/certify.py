@@ -1,0 +1,357 @@
+"""Proofs of stability of the two-rotor gyrocompass on circulations (Koshlyakov 1959).
+
+The perturbed-motion equations (4.5) (or (2.3) with (3.4)/(3.5)) are written in ball
+arithmetic, their monodromy matrix over one circulation is enclosed
+(:func:`gyrodyn.bounds.validated.enclose_monodromy`), and Lyapunov's criterion (3.8) is
+checked on the enclosures of A1, A2: the verdict holds for every parameter point of the box
+(latitude, speed, circulation period, initial course, Pl, s, 2B), not only for the
+midpoint. The equations are Hamiltonian with the constant form of
+:func:`~gyrodyn.models.two_rotor_gyrocompass.symplectic_form_tuned` for every Omega(t) and
+p(t), so the characteristic equation is reciprocal and (3.8) decides.
+
+Circulations to port: course ``c(t) = c0 - w t`` with ``w = 2 pi / T``, so
+``v_N = v cos(c0 - w t)``, ``v_E = v sin(c0 - w t)`` and ``a_N = v w sin(c0 - w t)``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+from flint import arb, arb_mat, ctx
+
+from gyrodyn.bounds.validated.boxes import BoxResult, prove_over_box
+from gyrodyn.bounds.validated.certificates import (
+    Certificate,
+    Verdict,
+    lyapunov_certificate,
+    reciprocal_invariants_ball,
+)
+from gyrodyn.bounds.validated.linear import (
+    BallAnalyticSystem,
+    BallTrigSystem,
+    TrigEntries,
+    enclose_monodromy,
+    enclose_monodromy_sensitivity,
+    max_width,
+)
+from gyrodyn.constants.earth import EARTH, Earth
+from gyrodyn.errors import InputError
+
+__all__ = [
+    "PARAMETERS",
+    "TwoRotorCertificate",
+    "certify_two_rotor",
+    "two_rotor_ball_system",
+]
+
+#: Box parameters (SI) and their defaults: Koshlyakov 1959, sect. 4.
+PARAMETERS = {
+    "latitude": math.radians(80.0),
+    "speed": 30 * 1852.0 / 3600.0,
+    "circulation-period": 240.0,
+    "initial-course": 0.0,
+    "Pl": 4550 * 9.80665e-5,
+    "s": 200 * 9.80665e-5,
+    "2B": 21e4 * 9.80665e-5,
+}
+
+
+def _earth_balls(earth: Earth) -> tuple[arb, arb, arb]:
+    return arb(earth.rate_rad_s), arb(earth.radius_m), arb(earth.gravity_m_s2)
+
+
+def _tuned(phi, u, nu2, p2, Omega):
+    """The matrix of (2.3)/(4.5) (``tuned_matrix``) for ball or series entries."""
+    c, s = phi.cos(), phi.sin()
+    z = 0 * Omega
+    return [
+        [z, nu2 / (u * c) + z, z, Omega * s / c],
+        [-u * c + z, z, Omega, z],
+        [z, -Omega, z, -p2 / nu2 * u * s + z],
+        [-Omega * c / s, z, nu2 / (u * s) + z, z],
+    ]
+
+
+def simplified_entries(p: Mapping[str, object], earth: Earth = EARTH) -> TrigEntries:
+    """(4.5) on a circulation to port as :class:`TrigEntries` (balls or series parameters).
+
+    ``A(t) = A0 + G Omega(t)``, ``Omega(t) = a_N(t) / (R u cos phi)`` (4.3) with
+    ``a_N = v w sin(c0 - w t)``; ``G = dA/dOmega`` (``omega_coupling``); ``p^2 = Pl s /
+    (2B sin phi)^2`` by (4.4).
+    """
+    u, R, g = _earth_balls(earth)
+    phi, v, T, c0 = p["latitude"], p["speed"], p["circulation-period"], p["initial-course"]
+    w = 2 * arb.pi() / T
+    nu2 = g / R
+    p2 = p["Pl"] * p["s"] / (p["2B"] * p["2B"] * phi.sin() ** 2)
+    zero = 0 * phi
+    A0 = _tuned(phi, u, nu2, p2, zero)
+    G = [[zero, zero, zero, phi.tan()], [zero, zero, 1 + zero, zero],
+         [zero, -1 + zero, zero, zero], [-1 / phi.tan(), zero, zero, zero]]  # fmt: skip
+    amp = v * w / (R * u * phi.cos())
+    # Omega(t) = amp (sin c0 cos wt - cos c0 sin wt)
+    C = [[x * amp * c0.sin() for x in row] for row in G]
+    S = [[-x * amp * c0.cos() for x in row] for row in G]
+    return TrigEntries(A0, [C], [S], w)
+
+
+def two_rotor_ball_system(
+    p: Mapping[str, arb], form: str = "simplified", earth: Earth = EARTH
+) -> BallTrigSystem | BallAnalyticSystem:
+    """The perturbed-motion equations on a circulation to port, in ball arithmetic.
+
+    Parameters
+    ----------
+    p : mapping name -> arb
+        ``latitude`` (rad), ``speed`` (m/s), ``circulation-period`` (s), ``initial-course``
+        (rad), ``Pl``, ``s`` (N m), ``2B`` (N m s): balls (every point of them is covered).
+    form : {"simplified", "exact"}
+        (4.5), a trigonometric polynomial; or (2.3) with (3.4)/(3.5), analytic in t.
+    """
+    if form == "simplified":
+        e = simplified_entries(p, earth)
+        return BallTrigSystem(
+            arb_mat(e.A0), (arb_mat(e.cos[0]),), (arb_mat(e.sin[0]),), e.omega,
+            "Koshlyakov 1959 (4.5)",
+        )  # fmt: skip
+    if form == "exact":
+        u, R, g = _earth_balls(earth)
+        phi, v, T, c0 = p["latitude"], p["speed"], p["circulation-period"], p["initial-course"]
+        Pl, stiff, B2 = p["Pl"], p["s"], p["2B"]
+        w = 2 * arb.pi() / T
+        nu2 = g / R
+
+        def A(t):
+            course = c0 - w * t
+            v_n, v_e = v * course.cos(), v * course.sin()
+            a_n, a_e = v * w * course.sin(), -v * w * course.cos()
+            east = R * u * phi.cos() + v_e
+            V2 = east * east + v_n * v_n
+            sin2 = 1 - V2 / (R * u) ** 2  # (2.2): cos(eps0) = V / (R u)
+            p2 = Pl * stiff / (B2 * B2 * sin2)
+            Omega = u * phi.sin() + v_e / R * phi.tan() + a_n / east - v_n * a_e / east**2
+            return _tuned(phi, u, nu2, p2, Omega)
+
+        return BallAnalyticSystem(A, 4, w, "Koshlyakov 1959 (2.3) with (3.4)/(3.5)")
+    raise InputError("--form", f"got {form!r}", "simplified or exact")
+
+
+def _centered_invariants(p: Mapping[str, arb], names: list[str], prec: int, earth: Earth):
+    """A1, A2 over the box by the mean-value form: their value at the box's midpoint plus the
+    enclosed gradient times the half-widths (much tighter than A1, A2 of M(box))."""
+    mid = {k: arb(x.mid()) for k, x in p.items()}
+    M_mid = enclose_monodromy(two_rotor_ball_system(mid, "simplified", earth), prec=prec).matrix
+    A1, A2 = reciprocal_invariants_ball(M_mid)
+    M, dM, _ = enclose_monodromy_sensitivity(
+        lambda q: simplified_entries(q, earth), dict(p), names, prec=prec
+    )
+    for name, D in zip(names, dM, strict=True):
+        delta = p[name] - mid[name]
+        dA1 = -(D[0, 0] + D[1, 1] + D[2, 2] + D[3, 3])
+        dA2 = arb(0)
+        for i in range(4):
+            for j in range(i + 1, 4):
+                dA2 += D[i, i] * M[j, j] + M[i, i] * D[j, j] - D[i, j] * M[j, i] - M[i, j] * D[j, i]
+        A1 += dA1 * delta
+        A2 += dA2 * delta
+    B1, B2 = reciprocal_invariants_ball(M)
+    return A1.intersection(B1), A2.intersection(B2), M
+
+
+@dataclass(frozen=True)
+class TwoRotorCertificate:
+    """The stability proof (or disproof) over a box of the two-rotor compass's parameters.
+
+    Attributes
+    ----------
+    verdict : Verdict
+        "proved", "disproved" or "undecided" for the whole box.
+    box : dict name -> (lo, hi)
+        SI values.
+    form : str
+    A1, A2 : arb
+        Hulls of Lyapunov's invariants over the pieces.
+    monodromy : arb_mat
+        Enclosure of the monodromy matrix of the first piece (the whole box when undivided).
+    monodromy_width : float
+        Largest entry diameter over the pieces.
+    precision_bits : int
+    pieces : int
+    seconds : float
+    reason : str
+    details : BoxResult
+    """
+
+    verdict: Verdict
+    box: dict
+    form: str
+    A1: arb
+    A2: arb
+    monodromy: arb_mat
+    monodromy_width: float
+    precision_bits: int
+    pieces: int
+    seconds: float
+    reason: str
+    details: BoxResult = field(repr=False)
+
+    def to_dict(self) -> dict:
+        """JSON-ready: intervals as [lo, hi] decimal strings rounded outward."""
+        return {
+            "verdict": self.verdict.value,
+            "message": self.verdict.message,
+            "property": "neutral stability, Lyapunov's criterion (3.8), Koshlyakov 1959",
+            "reason": self.reason,
+            "form": self.form,
+            "box_si": {k: list(v) for k, v in self.box.items()},
+            "A1": interval_strings(self.A1),
+            "A2": interval_strings(self.A2),
+            "monodromy": [
+                [interval_strings(self.monodromy[i, j]) for j in range(4)] for i in range(4)
+            ],
+            "monodromy_width": self.monodromy_width,
+            "precision_bits": self.precision_bits,
+            "pieces": self.pieces,
+            "undecided_pieces": len(self.details.undecided),
+            "seconds": self.seconds,
+        }
+
+    def __repr__(self) -> str:
+        a1, a2 = interval_strings(self.A1, 12), interval_strings(self.A2, 12)
+        return (
+            f"TwoRotorCertificate({self.verdict.value}, form {self.form}, {self.pieces} "
+            f"piece(s), {self.precision_bits} bits, {self.seconds:.3g} s)\n"
+            f"  A1 in [{a1[0]}, {a1[1]}], A2 in [{a2[0]}, {a2[1]}]\n"
+            f"  monodromy width {self.monodromy_width:.3g}; {self.reason}"
+        )
+
+
+def interval_strings(x: arb, digits: int = 17) -> list[str]:
+    """``[lo, hi]`` of a ball as decimal strings, rounded outward (lo down, hi up)."""
+    old = ctx.prec
+    ctx.prec = max(old, 64)
+    try:
+        lo, hi = x.lower(), x.upper()
+        out = []
+        for end, direction in ((lo, -1), (hi, 1)):
+            text = end.mid().str(digits, radius=False)
+            value = arb(text)
+            # nudge the decimal outward until it certainly lies outside the endpoint ball
+            step = abs(value) * arb(10) ** (-(digits - 1)) + arb(10) ** -300
+            while not ((value < end) if direction < 0 else (value > end)):
+                value = value + direction * step
+                text = value.mid().str(digits, radius=False)
+                value = arb(text)
+            out.append(text)
+        return out
+    finally:
+        ctx.prec = old
+
+
+def _check(form: str, prec: int, earth: Earth, enclosures: list[arb_mat]):
+    def check(p: Mapping[str, arb]) -> Certificate:
+        old = ctx.prec
+        ctx.prec = prec
+        try:
+            balls = {k: arb(v) for k, v in p.items()}  # at the working precision
+            wide = [k for k, b in balls.items() if b.rad() > 0]
+            if wide and form == "simplified":
+                A1, A2, M = _centered_invariants(balls, wide, prec, earth)
+            else:
+                sys = two_rotor_ball_system(balls, form, earth)
+                M = enclose_monodromy(sys, prec=prec).matrix
+                A1, A2 = reciprocal_invariants_ball(M)
+            enclosures.append(M)
+            return lyapunov_certificate(A1, A2)
+        finally:
+            ctx.prec = old
+
+    return check
+
+
+def certify_two_rotor(
+    box: Mapping[str, float | tuple[float, float]] | None = None,
+    *,
+    form: str = "simplified",
+    prec: int = 53,
+    max_depth: int = 6,
+    max_pieces: int = 256,
+    earth: Earth = EARTH,
+) -> TwoRotorCertificate:
+    """Prove (or disprove) Lyapunov stability (3.8) for every point of a parameter box.
+
+    Parameters
+    ----------
+    box : mapping name -> value or (lo, hi), SI
+        Keys of :data:`PARAMETERS`; the others take the paper's values (sect. 4).
+    form : {"simplified", "exact"}
+    prec : int
+        Bits of the ball arithmetic; an undecided point may be decided at a higher one.
+    max_depth, max_pieces : int
+        Subdivision limits (:func:`~gyrodyn.bounds.validated.prove_over_box`).
+
+    Returns
+    -------
+    TwoRotorCertificate
+    """
+    t0 = time.perf_counter()
+    unknown = set(box or {}) - set(PARAMETERS)
+    if unknown:
+        raise InputError("box", f"unknown parameters {sorted(unknown)}", ", ".join(PARAMETERS))
+    full = {}
+    for k, default in PARAMETERS.items():
+        value = (box or {}).get(k, default)
+        lo, hi = (value, value) if isinstance(value, int | float) else value
+        full[k] = (float(lo), float(hi))
+    _validate(full, form, earth)
+    enclosures: list[arb_mat] = []
+    result = prove_over_box(
+        _check(form, prec, earth, enclosures), full, max_depth=max_depth, max_pieces=max_pieces
+    )
+    A1 = A2 = None
+    for _, cert in result.pieces:
+        A1 = cert.A1 if A1 is None else A1.union(cert.A1)
+        A2 = cert.A2 if A2 is None else A2.union(cert.A2)
+    reasons = {c.reason for _, c in result.pieces}
+    reason = reasons.pop() if len(reasons) == 1 else f"{len(result.pieces)} pieces, see details"
+    return TwoRotorCertificate(
+        result.verdict,
+        full,
+        form,
+        A1,
+        A2,
+        enclosures[0],
+        max(max_width(M) for M in enclosures),
+        prec,
+        len(result.pieces),
+        time.perf_counter() - t0,
+        reason,
+        result,
+    )
+
+
+def _validate(box: dict, form: str, earth: Earth) -> None:
+    (lat_lo, lat_hi) = box["latitude"]
+    if not (0 < lat_lo <= lat_hi < math.pi / 2):
+        raise InputError(
+            "latitude",
+            f"range {math.degrees(lat_lo):.6g}..{math.degrees(lat_hi):.6g} deg",
+            "0 < latitude < 90 deg",
+            "(2.1) divides by sin and cos of the latitude",
+        )
+    for k in ("circulation-period", "Pl", "s", "2B"):
+        if not box[k][0] > 0:
+            raise InputError(k, f"lower end {box[k][0]:.6g}", f"{k} > 0")
+    if box["speed"][0] < 0:
+        raise InputError("speed", f"lower end {box['speed'][0]:.6g} m/s", "speed >= 0")
+    v_max = box["speed"][1]
+    east_max = earth.equatorial_speed_m_s * math.cos(lat_lo) + v_max
+    if form == "exact" and east_max >= earth.equatorial_speed_m_s:
+        raise InputError(
+            "speed",
+            f"up to {v_max:.6g} m/s: the absolute speed reaches R u, cos(eps0) = 1 (2.2)",
+            "a ship slow enough for the compass to settle",
+        )
