@@ -42,6 +42,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_monodromy.py
 	$(BIN)/python benchmarks/bench_chart.py
 	$(BIN)/python benchmarks/bench_memory.py
+	$(BIN)/python benchmarks/bench_validated.py
 
 clean:
 	rm -rf $(VENV) reproduction test-artifacts

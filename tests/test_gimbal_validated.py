@@ -124,15 +124,15 @@ def test_box(box, validated):
     assert box.mean_drift_width < 1.02 * (0.023043 - 0.020830)
 
 
+def exact(ball: arb) -> Fraction:
+    man, exp = ball.man_exp()
+    return Fraction(int(man)) * Fraction(2) ** int(exp)
+
+
 def test_decimal_strings_round_outward(validated):
     for x in (validated.drift_over_T_enclosure, validated.mean_drift_enclosure, arb(1) / 3):
         lo, hi = decimal_interval(x)
-        exact_lo = Fraction(*map(int, x.lower().man_exp()[:1])) * Fraction(2) ** int(
-            x.lower().man_exp()[1]
-        )
-        exact_hi = Fraction(int(x.upper().man_exp()[0])) * Fraction(2) ** int(
-            x.upper().man_exp()[1]
-        )
+        exact_lo, exact_hi = exact(x.lower()), exact(x.upper())
         assert Fraction(Decimal(lo)) <= exact_lo and exact_hi <= Fraction(Decimal(hi))
     d = validated.to_dict()
     assert d["status"] == "proved" and d["precision_bits"] == 53

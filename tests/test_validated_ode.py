@@ -211,6 +211,32 @@ def test_pendulum_energy_is_contained():
         assert enc.max_width < 1e-10
 
 
+def test_torque_free_rigid_body_first_integrals():
+    """Euler's equations (I1, I2, I3) = (1, 2, 3): energy and |L|^2 are contained."""
+    inertia = [arb(1), arb(2), arb(3)]
+    i1, i2, i3 = inertia
+
+    def euler(t, w, p):
+        return [
+            (i2 - i3) / i1 * w[1] * w[2],
+            (i3 - i1) / i2 * w[2] * w[0],
+            (i1 - i2) / i3 * w[0] * w[1],
+        ]
+
+    w0 = [0.1, 1.0, 0.2]
+    enc = enclose_flow(euler, w0, 0.0, 30.0)
+
+    def energy_and_momentum(w):
+        return (
+            sum(i * v * v for i, v in zip(inertia, w, strict=True)),
+            sum(i * i * v * v for i, v in zip(inertia, w, strict=True)),
+        )
+
+    want = exact(lambda: energy_and_momentum([arb(v) for v in w0]))
+    assert contains_all(energy_and_momentum(enc.x), want)
+    assert enc.max_width < 1e-10
+
+
 def test_forward_then_backward_contains_initial_box():
     box = [arb(0.75, 1e-5), arb(-0.25, 2e-5)]
     fwd = enclose_flow(pendulum, box, 0.0, 3.0)

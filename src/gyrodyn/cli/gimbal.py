@@ -73,6 +73,10 @@ def drift_gimbal(
         if beta0_range is not None and not validated:
             raise InputError("--beta0-range", "given without --validated", "add --validated")
         box = None if beta0_range is None else _parse_range(beta0_range)
+        if validated and not 16 <= prec <= 4096:
+            raise InputError("--prec", f"got {prec}", "16 to 4096 bits")
+        if validated and not 1 <= max_pieces <= 100_000:
+            raise InputError("--max-pieces", f"got {max_pieces}", "1 to 100000")
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # quadrature cross-checks report their own accuracy
             result = analyze_gimbal_drift(gyro, b0, ad0, bd0, pieces=pieces)
@@ -145,10 +149,6 @@ def _validated(gyro, b0, ad0, bd0, prec, box, max_pieces) -> dict:
     ``precision_bits``; the full result under ``validated``, a box under ``beta0_range``."""
     from gyrodyn.analysis.gimbal_validated import validated_gimbal_drift
 
-    if not 16 <= prec <= 4096:
-        raise InputError("--prec", f"got {prec}", "16 to 4096 bits")
-    if not 1 <= max_pieces <= 100_000:
-        raise InputError("--max-pieces", f"got {max_pieces}", "1 to 100000")
     v = validated_gimbal_drift(gyro, b0, ad0, bd0, prec=prec, max_prec=max(424, prec))
     d = v.to_dict()
     out = {

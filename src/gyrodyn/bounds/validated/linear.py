@@ -299,7 +299,46 @@ def _remainder(series, s: arb, hb: arb, N: int, eye: arb_mat) -> arb_mat:
 
 
 def enclose_monodromy(
-    system: BallTrigSystem,
+    system: BallTrigSystem | BallAnalyticSystem,
+    *,
+    prec: int = 53,
+    order: int | None = None,
+    target_width: float | None = None,
+    max_prec: int | None = None,
+) -> MonodromyEnclosure:
+    """Enclose the monodromy matrix; retry at doubled precision while ``target_width`` is
+    missed, up to ``max_prec`` bits (see :func:`_enclose_once` for the parameters).
+
+    Parameters
+    ----------
+    system : BallTrigSystem or BallAnalyticSystem
+    prec : int
+        Working precision (bits), 53 and up.
+    order : int, optional
+        Taylor order; default grows with the precision (about prec / 2.2).
+    target_width : float, optional
+        Wanted largest entry diameter; also sets the per-step remainder target.
+    max_prec : int, optional
+        Highest precision tried (default ``prec``: no retry). The coefficient balls' own
+        radii bound the width that any precision reaches: build the system at the precision
+        wanted (``ctx.prec``) when the coefficients are computed, not exact.
+
+    Returns
+    -------
+    MonodromyEnclosure
+        The first enclosure that meets ``target_width``, else the one at ``max_prec``.
+    """
+    p = int(prec)
+    top = int(max_prec) if max_prec is not None else p
+    while True:
+        enc = _enclose_once(system, prec=p, order=order, target_width=target_width)
+        if target_width is None or enc.width <= target_width or 2 * p > top:
+            return enc
+        p *= 2
+
+
+def _enclose_once(
+    system: BallTrigSystem | BallAnalyticSystem,
     *,
     prec: int = 53,
     order: int | None = None,
@@ -313,9 +352,9 @@ def enclose_monodromy(
     prec : int
         Working precision (bits), 53 and up.
     order : int, optional
-        Taylor order; default grows with the precision (about prec / 2.5).
+        Taylor order; default grows with the precision (about prec / 2.2).
     target_width : float, optional
-        Aim for entries of about this diameter (default: a few ulps at ``prec``).
+        Aim for steps whose remainder is about this wide (default: a few ulps at ``prec``).
 
     Returns
     -------

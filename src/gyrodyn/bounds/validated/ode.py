@@ -32,7 +32,7 @@ Method (Moore 1966; Lohner 1987; Nedialkov, Jackson & Corliss 1999), per step
    with ``tol = 2^-prec max(1, |x|)`` (or, when ``target_width`` is given, the larger
    ``theta * target_width * h / |t1 - t0|``, error per unit step); shrunk when the actual
    remainder ``R_j`` exceeds the tolerance.
-5. **Wrapping control** (Lohner's QR method, NJC 1999 sect. 3.2): the set is kept as
+5. **Wrapping control** (Lohner's QR method, as in NJC 1999): the set is kept as
    ``x_j in m_j + A_j r_j`` (point ``m_j``, orthogonal point matrix ``A_j``, ball vector
    ``r_j``); with ``S_j = sum_k V_k(t_j, X_j) h^k`` (Jacobian of the Taylor map over the box),
    ``v_j = T(m_j) + R_j``::
@@ -42,7 +42,11 @@ Method (Moore 1966; Lohner 1987; Nedialkov, Jackson & Corliss 1999), per step
        r_{j+1} = (A_{j+1}^{-1} S_j A_j) r_j + A_{j+1}^{-1} (v_j - m_{j+1}),
        X_{j+1} = (v_j + (S_j A_j) r_j)  intersected with  (m_{j+1} + A_{j+1} r_{j+1}).
 
-   ``A_{j+1}^{-1}`` is enclosed by ``arb_mat.inv`` (rigorous), so the float QR needs no trust.
+   This is the mean-value form ``T(y) in T(m_j) + S_j (y - m_j)`` for ``y`` in the box
+   ``X_j``, which holds ``m_j`` (``r_j`` always contains 0). ``A_{j+1}^{-1}`` is enclosed by
+   ``arb_mat.inv`` (rigorous), so the float QR needs no trust. Widths coming from parameter
+   balls enter as local errors each step (no wrapping control for them); making such a
+   parameter a state with ``p' = 0`` brings it under the QR control.
 6. **Variational equations** (``variational=True``): the combined system ``(x, V)`` is enclosed
    the same way (its own a-priori box for ``V``), giving the flow Jacobian of each step
    ``S~_j = S_j + V_{n+1}([t_j, t_j + h], B, B_V) h^{n+1}``; their product (the monodromy
@@ -110,6 +114,7 @@ class EnclosureStatus(enum.Enum):
     NO_APRIORI = "no a-priori enclosure (Picard-Lindeloef) could be validated"
     MAX_STEPS = "max_steps steps did not reach t1"
     UNDEFINED = "the right-hand side is not defined (non-finite) on the enclosure"
+    ACCURACY_LOST = "the enclosure has grown over 1000 times the size of the solution"
 
 
 class TargetWidthWarning(GyrodynWarning):
@@ -535,8 +540,11 @@ def enclose_flow(
     ------
     EnclosureError
         When the step size falls below the minimum or no a-priori enclosure can be validated
-        (e.g. the solution blows up, as ``x' = x^2``, ``x(0) = 1`` near ``t = 1``); the message
-        names the time reached and the reason. No enclosure past a singularity is returned.
+        (e.g. the solution blows up, as ``x' = x^2``, ``x(0) = 1`` near ``t = 1``: status
+        ``BLOW_UP``), the rhs is undefined on the enclosure, the enclosure grows over 1000
+        times the size of the solution and of the data (``ACCURACY_LOST``), or ``max_steps``
+        is reached; the message names the time reached and the reason, and ``.reached`` holds
+        the enclosure proved so far. No enclosure past a singularity is returned.
     InputError
         For malformed arguments.
     """
@@ -552,6 +560,8 @@ def enclose_flow(
         raise InputError("t0/t1", f"[{t0}, {t1}]", "finite times")
     if target_width is not None and not target_width > 0:
         raise InputError("target_width", f"{target_width!r}", "a positive diameter or None")
+    if not (isinstance(max_steps, int) and max_steps >= 1):
+        raise InputError("max_steps", f"{max_steps!r}", "an integer >= 1")
     if not 0 < h_min_ratio < 1:
         raise InputError("h_min_ratio", f"{h_min_ratio!r}", "0 < h_min_ratio < 1")
 
@@ -609,6 +619,7 @@ def _integrate(
     h_min = h_min_ratio * span
     eps = 2.0**-prec
     eye = [[1 if i == k else 0 for k in range(n)] for i in range(n)]
+    data_scale = max(1.0, max(_mag(b) for b in x0b), max(_diam(b) for b in x0b))
 
     # Lohner representation x in m + A r
     m = [arb(b.mid()) for b in x0b]
@@ -629,7 +640,11 @@ def _integrate(
             EnclosureStatus.NO_APRIORI,
         ):
             rho = _radius_estimate(cm, order)
-            if rho < 1e3 * max(h_min, abs(t_now) * 1e-15) or rho < 1e-6 * span:
+            # a pole ahead: tiny radius of convergence *and* a state that has grown a lot
+            # (a fast decay, x' = -1e30 x, also has a tiny radius estimate, but no growth)
+            grown = max(_mag(v) for v in X) > 1e3 * max(1.0, max(_mag(v) for v in x0b))
+            small = rho < 1e3 * max(h_min, abs(t_now) * 1e-15) or rho < 1e-6 * span
+            if grown and small:
                 status = EnclosureStatus.BLOW_UP
                 problem = (
                     f"near t = {t_now + sign * rho!r} (the Taylor coefficients' radius of "
@@ -696,6 +711,13 @@ def _integrate(
                     cm,
                 )  # fmt: skip
             t_next = t1 if h >= abs(t1 - t) else t + sign * h
+            if t_next == t:  # h below the spacing of doubles at t: no progress possible
+                fail(
+                    EnclosureStatus.STEP_TOO_SMALL, t, steps,
+                    f"step size {h:.3g} is below the spacing of doubles at t",
+                    "Reduce the interval, or rescale time so that |t| is not huge against the "
+                    "time scale of the solution", cm,
+                )  # fmt: skip
             hb = arb(t_next) - arb(t)  # a ball if the float difference is inexact
             H = arb(0).union(hb)  # [0, h] (or [h, 0] backwards)
             T = tb.union(arb(t_next))
@@ -730,15 +752,23 @@ def _integrate(
                 "or not finite", "Shrink the initial box, raise prec, or reduce the interval", cm
             )  # fmt: skip
         direct = v + SA * r
-        r = (A_inv * SA) * r + A_inv * (v - mcol)
-        via_qr = mcol + A_new * r
-        X = [_intersect(a, b) for a, b in zip(direct.entries(), via_qr.entries(), strict=True)]
-        m, A = m_new, A_new
-        if not _finite(X):
+        r_new = (A_inv * SA) * r + A_inv * (v - mcol)
+        via_qr = mcol + A_new * r_new
+        X_new = [_intersect(a, b) for a, b in zip(direct.entries(), via_qr.entries(), strict=True)]
+        # a first-order (mean-value) method overestimates a wide nonlinear image by ~ width^2
+        # per step: once the enclosure dwarfs the solution it only grows, so stop early
+        lost = [
+            _diam(b) > 1e3 * (_mag(b.mid()) + data_scale) if b.is_finite() else True for b in X_new
+        ]
+        if any(lost):
+            i = lost.index(True)
             fail(
-                EnclosureStatus.UNDEFINED, t, steps, "the enclosure lost all accuracy",
-                "Shrink the initial box, raise prec or order, or reduce the interval", cm,
+                EnclosureStatus.ACCURACY_LOST, t, steps,
+                f"component {i} would grow to {X_new[i]} at t = {t_next!r}",
+                "Split or shrink the initial box (or the parameter balls), raise prec or "
+                "order, or reduce the interval", cm,
             )  # fmt: skip
+        X, r, m, A = X_new, r_new, m_new, A_new
 
         if variational:  # (6) the step's flow Jacobian, accumulated in the same QR form
             St = S + RV
