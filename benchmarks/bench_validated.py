@@ -16,10 +16,15 @@ import argparse
 import math
 import time
 
-from flint import arb, arb_mat, ctx
+from flint import arb, ctx
 from scipy.integrate import solve_ivp
 
-from gyrodyn.analysis.certify import PARAMETERS, certify_two_rotor, two_rotor_ball_system
+from gyrodyn.analysis.certify import (
+    PARAMETERS,
+    certify_two_rotor,
+    high_latitude_ball_system,
+    two_rotor_ball_system,
+)
 from gyrodyn.bounds.validated import BallTrigSystem, enclose_monodromy
 from gyrodyn.models.two_rotor_gyrocompass import HighLatitudeCompass
 from gyrodyn.reproduce.koshlyakov1959 import PUBLISHED
@@ -29,15 +34,10 @@ KN = 1852.0 / 3600.0
 
 def paper_system(prec: int) -> BallTrigSystem:
     ctx.prec = prec
-    phi = arb(80) * arb.pi() / 180
-    u, nu2, p2 = arb(7.292115e-5), arb(PUBLISHED["nu2"]), arb(PUBLISHED["p2"])
-    w = 2 * arb.pi() / 240
-    mu = arb.pi() / 2 * arb(PUBLISHED["Omega0_sq"]).sqrt() / w
-    c, s, z = phi.cos(), phi.sin(), arb(0)
-    A0 = arb_mat([[z, nu2 / (u * c), z, z], [-u * c, z, z, z],
-                  [z, z, z, -p2 / nu2 * u * s], [z, z, nu2 / (u * s), z]])  # fmt: skip
-    G = arb_mat([[z, z, z, s / c], [z, z, 1, z], [z, -1, z, z], [-c / s, z, z, z]])
-    return BallTrigSystem(A0, (arb_mat(4, 4),), (G * (-mu * w),), w, "(4.5)")
+    return high_latitude_ball_system(
+        arb(80) * arb.pi() / 180, arb(7.292115e-5), arb(PUBLISHED["nu2"]),
+        arb(PUBLISHED["p2"]), arb(PUBLISHED["Omega0_sq"]), arb(240),
+    )  # fmt: skip
 
 
 def best(fn, repeat: int) -> tuple[float, object]:

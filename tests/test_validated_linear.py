@@ -20,7 +20,7 @@ from conftest import scipy_monodromy
 from gyrodyn.analysis.certify import (
     PARAMETERS,
     certify_two_rotor,
-    interval_strings,
+    high_latitude_ball_system,
     two_rotor_ball_system,
 )
 from gyrodyn.bounds.validated import (
@@ -34,6 +34,7 @@ from gyrodyn.bounds.validated import (
     multiplier_certificate,
     reciprocal_invariants_ball,
 )
+from gyrodyn.bounds.validated.decimals import decimal_interval
 from gyrodyn.cli.main import app
 from gyrodyn.models.two_rotor_gyrocompass import HighLatitudeCompass, symplectic_form_tuned
 from gyrodyn.reproduce.koshlyakov1959 import PUBLISHED
@@ -60,15 +61,10 @@ def _paper_system(prec: int = 53) -> BallTrigSystem:
     old = ctx.prec
     ctx.prec = prec
     try:
-        phi = arb(80) * arb.pi() / 180
-        u, nu2, p2 = arb(7.292115e-5), arb(PUBLISHED["nu2"]), arb(PUBLISHED["p2"])
-        w = 2 * arb.pi() / 240
-        mu = arb.pi() / 2 * arb(PUBLISHED["Omega0_sq"]).sqrt() / w
-        c, s, z = phi.cos(), phi.sin(), arb(0)
-        A0 = arb_mat([[z, nu2 / (u * c), z, z], [-u * c, z, z, z],
-                      [z, z, z, -p2 / nu2 * u * s], [z, z, nu2 / (u * s), z]])  # fmt: skip
-        G = arb_mat([[z, z, z, s / c], [z, z, 1, z], [z, -1, z, z], [-c / s, z, z, z]])
-        return BallTrigSystem(A0, (ZERO4,), (G * (-mu * w),), w, "(4.5)")
+        return high_latitude_ball_system(
+            arb(80) * arb.pi() / 180, arb(7.292115e-5), arb(PUBLISHED["nu2"]),
+            arb(PUBLISHED["p2"]), arb(PUBLISHED["Omega0_sq"]), arb(240),
+        )  # fmt: skip
     finally:
         ctx.prec = old
 
@@ -276,7 +272,7 @@ def test_box_across_a_band_edge_is_undecided_with_both_kinds_of_pieces():
 
 def test_interval_strings_round_outward():
     x = arb(1) / 3
-    lo, hi = interval_strings(x, 10)
+    lo, hi = decimal_interval(x, 10)
     assert arb(lo) < x.lower() or arb(lo).upper() <= x.lower()
     assert arb(hi) > x.upper() or arb(hi).lower() >= x.upper()
     assert float(lo) < 1 / 3 < float(hi)

@@ -29,6 +29,7 @@ from gyrodyn.bounds.validated.certificates import (
     lyapunov_certificate,
     reciprocal_invariants_ball,
 )
+from gyrodyn.bounds.validated.decimals import decimal_interval
 from gyrodyn.bounds.validated.linear import (
     BallAnalyticSystem,
     BallTrigSystem,
@@ -44,6 +45,7 @@ __all__ = [
     "PARAMETERS",
     "TwoRotorCertificate",
     "certify_two_rotor",
+    "high_latitude_ball_system",
     "two_rotor_ball_system",
 ]
 
@@ -96,6 +98,21 @@ def simplified_entries(p: Mapping[str, object], earth: Earth = EARTH) -> TrigEnt
     C = [[x * amp * c0.sin() for x in row] for row in G]
     S = [[-x * amp * c0.cos() for x in row] for row in G]
     return TrigEntries(A0, [C], [S], w)
+
+
+def high_latitude_ball_system(
+    latitude: arb, earth_rate: arb, nu2: arb, p2: arb, Omega0_sq: arb, period: arb
+) -> BallTrigSystem:
+    """(4.5) from its own parameters (the paper's printed p^2, Omega0^2, nu^2), in balls.
+
+    As :class:`~gyrodyn.models.two_rotor_gyrocompass.HighLatitudeCompass.from_paper`:
+    ``Omega(t) = -mu w sin(w t)`` with ``mu = (pi/2) Omega0 / w`` (4.8), ``w = 2 pi / T``.
+    """
+    w = 2 * arb.pi() / period
+    mu = arb.pi() / 2 * Omega0_sq.sqrt() / w
+    A0 = _tuned(latitude, earth_rate, nu2, p2, arb(0))
+    G = arb_mat(_tuned(latitude, earth_rate, nu2, p2, arb(1))) - arb_mat(A0)
+    return BallTrigSystem(arb_mat(A0), (arb_mat(4, 4),), (G * (-mu * w),), w, "(4.5)")
 
 
 def two_rotor_ball_system(
@@ -207,10 +224,10 @@ class TwoRotorCertificate:
             "reason": self.reason,
             "form": self.form,
             "box_si": {k: list(v) for k, v in self.box.items()},
-            "A1": interval_strings(self.A1),
-            "A2": interval_strings(self.A2),
+            "A1": decimal_interval(self.A1),
+            "A2": decimal_interval(self.A2),
             "monodromy": [
-                [interval_strings(self.monodromy[i, j]) for j in range(4)] for i in range(4)
+                [decimal_interval(self.monodromy[i, j]) for j in range(4)] for i in range(4)
             ],
             "monodromy_width": self.monodromy_width,
             "precision_bits": self.precision_bits,
@@ -220,35 +237,13 @@ class TwoRotorCertificate:
         }
 
     def __repr__(self) -> str:
-        a1, a2 = interval_strings(self.A1, 12), interval_strings(self.A2, 12)
+        a1, a2 = decimal_interval(self.A1, 12), decimal_interval(self.A2, 12)
         return (
             f"TwoRotorCertificate({self.verdict.value}, form {self.form}, {self.pieces} "
             f"piece(s), {self.precision_bits} bits, {self.seconds:.3g} s)\n"
             f"  A1 in [{a1[0]}, {a1[1]}], A2 in [{a2[0]}, {a2[1]}]\n"
             f"  monodromy width {self.monodromy_width:.3g}; {self.reason}"
         )
-
-
-def interval_strings(x: arb, digits: int = 17) -> list[str]:
-    """``[lo, hi]`` of a ball as decimal strings, rounded outward (lo down, hi up)."""
-    old = ctx.prec
-    ctx.prec = max(old, 64)
-    try:
-        lo, hi = x.lower(), x.upper()
-        out = []
-        for end, direction in ((lo, -1), (hi, 1)):
-            text = end.mid().str(digits, radius=False)
-            value = arb(text)
-            # nudge the decimal outward until it certainly lies outside the endpoint ball
-            step = abs(value) * arb(10) ** (-(digits - 1)) + arb(10) ** -300
-            while not ((value < end) if direction < 0 else (value > end)):
-                value = value + direction * step
-                text = value.mid().str(digits, radius=False)
-                value = arb(text)
-            out.append(text)
-        return out
-    finally:
-        ctx.prec = old
 
 
 def _check(form: str, prec: int, earth: Earth, enclosures: list[arb_mat]):

@@ -69,8 +69,9 @@ def certify_two_rotor_cmd(
 ) -> None:
     """Prove or disprove Lyapunov stability (3.8) of the two-rotor gyrocompass (Koshlyakov
     1959) on circulations to port, for a point or for every point of a parameter box."""
-    from gyrodyn.analysis.certify import certify_two_rotor, interval_strings
+    from gyrodyn.analysis.certify import certify_two_rotor
     from gyrodyn.bounds.validated.certificates import Verdict
+    from gyrodyn.bounds.validated.decimals import decimal_interval
     from gyrodyn.units import parse_quantity
 
     try:
@@ -108,7 +109,7 @@ def certify_two_rotor_cmd(
     t = Table(title=f"Two-rotor gyrocompass, form {form}: {cert.verdict.message}")
     t.add_column("quantity")
     t.add_column("enclosure")
-    a1, a2 = interval_strings(cert.A1, 15), interval_strings(cert.A2, 15)
+    a1, a2 = decimal_interval(cert.A1, 15), decimal_interval(cert.A2, 15)
     t.add_row("A1 (3.9)", f"[{a1[0]}, {a1[1]}]")
     t.add_row("A2 (3.10)", f"[{a2[0]}, {a2[1]}]")
     t.add_row("monodromy width", f"{cert.monodromy_width:.3g}")

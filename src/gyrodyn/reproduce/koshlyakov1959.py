@@ -87,6 +87,59 @@ def _scipy_monodromy(A, period: float) -> np.ndarray:
     return sol.y[:, -1].reshape(4, 4)
 
 
+def _validated_checks(P: dict, A1: float, A2: float) -> list[Check]:
+    """(4.18) and (3.8) in ball arithmetic: a guaranteed enclosure of M, stability proved."""
+    from flint import arb, ctx
+
+    from gyrodyn.analysis.certify import high_latitude_ball_system
+    from gyrodyn.bounds.validated import (
+        Verdict,
+        enclose_monodromy,
+        lyapunov_certificate,
+        reciprocal_invariants_ball,
+    )
+    from gyrodyn.bounds.validated.decimals import decimal_interval
+
+    old = ctx.prec
+    ctx.prec = 53
+    try:
+        system = high_latitude_ball_system(
+            arb(P["latitude_deg"]) * arb.pi() / 180, arb(EARTH.rate_rad_s), arb(P["nu2"]),
+            arb(P["p2"]), arb(P["Omega0_sq"]), arb(P["period_min"]) * 60,
+        )  # fmt: skip
+        enc = enclose_monodromy(system, prec=53)
+        B1, B2 = reciprocal_invariants_ball(enc.matrix)
+        cert = lyapunov_certificate(B1, B2)
+    finally:
+        ctx.prec = old
+    i1, i2 = decimal_interval(B1, 13), decimal_interval(B2, 13)
+    half = 0.5e-3 * (1 + 1e-9)
+    return [
+        Check(
+            "stable by (3.8): proved in ball arithmetic",
+            "(3.8), (4.18)",
+            "stable",
+            f"{cert.verdict.value}: A1 in [{i1[0]}, {i1[1]}], A2 in [{i2[0]}, {i2[1]}] "
+            f"(53 bits, monodromy width {enc.width:.1e})",
+            cert.verdict is Verdict.PROVED,
+            "every point of the enclosure inside (3.8)",
+        ),
+        Check(
+            "A1, A2 of (4.18) and the engine inside the guaranteed enclosure",
+            "(4.18)",
+            f"{P['eq_4_18'][0]}, {P['eq_4_18'][1]} (3 decimals)",
+            f"engine {A1:.12f}, {A2:.12f}",
+            bool(
+                abs(B1 - P["eq_4_18"][0]) < half
+                and abs(B2 - P["eq_4_18"][1]) < half
+                and B1.overlaps(arb(A1, 1e-9))
+                and B2.overlaps(arb(A2, 1e-9))
+            ),
+            "printed digits; engine within its error 1e-9",
+        ),
+    ]
+
+
 def reproduce_koshlyakov1959(earth: Earth = EARTH, rtol: float = 1e-10) -> dict:
     """Recompute sect. 2-6 of Koshlyakov 1959 and compare with every printed number.
 
@@ -235,6 +288,7 @@ def reproduce_koshlyakov1959(earth: Earth = EARTH, rtol: float = 1e-10) -> dict:
             d_inv,
         )
     )
+    checks.extend(_validated_checks(P, A1, A2))
     liou = float(sol.monodromy.liouville_residual)
     checks.append(
         Check(

@@ -72,6 +72,40 @@ def _analysis() -> GimbalDrift:
     return analyze_gimbal_drift(gyro, beta0, P["alpha_rate0"], P["beta_rate0"])
 
 
+def _validated_checks(gyro, beta0: float, r, plo: float, phi: float) -> list[Check]:
+    """(3.2) against a guaranteed enclosure of the validated Taylor integrator (issue 7)."""
+    from flint import arb
+
+    from gyrodyn.analysis.gimbal_validated import validated_gimbal_drift
+    from gyrodyn.bounds.validated.decimals import decimal_interval
+
+    P = PUBLISHED
+    v = validated_gimbal_drift(gyro, beta0, P["alpha_rate0"], P["beta_rate0"])
+    d, m = v.drift_over_T_enclosure, v.mean_drift_enclosure
+    di, mi = decimal_interval(d, 13), decimal_interval(m, 13)
+    lo, hi = r.drift_bound or (math.nan, math.nan)
+    inside = bool(d.overlaps(arb(r.drift_over_T, 1e-12)) and lo <= d.lower() and d.upper() <= hi
+                  and plo <= d.lower() and d.upper() <= phi)  # fmt: skip
+    return [
+        Check(
+            "validated enclosure of (alpha(T) - alpha0)/T (interval Taylor, ball arithmetic)",
+            "(3.2), (2.1)",
+            f"[{plo}, {phi}] 1/s (published)",
+            f"[{di[0]}, {di[1]}] 1/s, width {float(2 * d.rad()):.1e}",
+            inside,
+            "inside (2.8) and (3.2); contains DOP853 at rtol 1e-13 (error 1e-12)",
+        ),
+        Check(
+            "validated enclosure of the mean drift over the true period",
+            "(2.1), first integrals",
+            r.mean_drift,
+            f"[{mi[0]}, {mi[1]}] 1/s",
+            bool(m.overlaps(arb(r.mean_drift, 1e-8 * abs(r.mean_drift)))),
+            "contains the float quadrature within its error (rel 1e-8)",
+        ),
+    ]
+
+
 @cache
 def _default() -> dict:
     P = PUBLISHED
@@ -115,6 +149,7 @@ def _default() -> dict:
             "containment (rigorous bound vs DOP853 at rtol 1e-13)",
         )
     )
+    checks.extend(_validated_checks(gyro, beta0, r, plo, phi))
     checks.append(
         Check(
             "our enclosure is at least as tight as the published one",
