@@ -6,7 +6,9 @@ For Koshlyakov's (4.5) at the paper's point (80 deg, 30 kn, 4 min; the printed p
 nu^2 of sect. 4) it prints the monodromy enclosure's largest entry diameter and its time at
 53 and 128 bits, the time of the float monodromy (SciPy DOP853 at rtol 1e-12, same process)
 and their ratio; the same for the exact form (2.3) of the physical compass; and the time of
-the stability proof over the box 29-31 kn x 3.9-4.1 min. Goals (issue 7): width <= 1e-12 in
+the stability proof over the box 29-31 kn x 3.9-4.1 min; and Kuzmina's drift over T
+(against the float analysis ``analyze_gimbal_drift``, which also computes the rigorous
+successive-approximation bound). Goals (issue 7): width <= 1e-12 in
 <= 0.1 s at 53 bits, <= 1e-30 at 128 bits.
 """
 
@@ -25,7 +27,10 @@ from gyrodyn.analysis.certify import (
     high_latitude_ball_system,
     two_rotor_ball_system,
 )
+from gyrodyn.analysis.gimbal_drift import analyze_gimbal_drift
+from gyrodyn.analysis.gimbal_validated import validated_gimbal_drift
 from gyrodyn.bounds.validated import BallTrigSystem, enclose_monodromy
+from gyrodyn.models.gimbal_gyroscope import GimbalGyroscope
 from gyrodyn.models.two_rotor_gyrocompass import HighLatitudeCompass
 from gyrodyn.reproduce.koshlyakov1959 import PUBLISHED
 
@@ -77,6 +82,13 @@ def main() -> None:
         t, enc = best(lambda s=sys: enclose_monodromy(s, prec=53), args.repeat)
         print(f"{'physical compass, form ' + form:42s} {53:5d} {enc.width:10.2e} "
               f"{t * 1e3:7.1f}ms {t / t_float:8.2f}")  # fmt: skip
+    gyro = GimbalGyroscope.kuzmina1985()
+    beta0 = math.radians(30.0)
+    t_f, _ = best(lambda: analyze_gimbal_drift(gyro, beta0, 8.0, 0.0), 1)
+    t_v, v = best(lambda: validated_gimbal_drift(gyro, beta0, 8.0, 0.0), args.repeat)
+    print(f"{'gimbal (Kuzmina 1985), drift over T':42s} {v.precision_bits:5d} "
+          f"{float(2 * v.drift_over_T_enclosure.rad()):10.2e} {t_v * 1e3:7.1f}ms "
+          f"{t_v / t_f:8.2f}  (vs analyze_gimbal_drift, {t_f * 1e3:.0f} ms)")  # fmt: skip
     t0 = time.perf_counter()
     cert = certify_two_rotor(
         {"speed": (29 * KN, 31 * KN), "circulation-period": (234.0, 246.0)}, max_depth=6
