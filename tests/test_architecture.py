@@ -2,12 +2,13 @@
 
 Layers, lowest first (a module may import its own layer and the layers below it):
 
-    constants, errors, units -> symbolic, stability, bounds -> scenarios -> models -> analysis
-    -> sweep -> plotting -> reproduce -> report -> cli
+    constants, errors, units, plotting -> symbolic, stability, bounds -> scenarios -> models
+    -> analysis -> sweep -> reproduce -> report -> cli
 
-Imports inside functions may reach a higher layer only in the sanctioned cases: a method named
-``plot`` importing from ``gyrodyn.plotting`` (a thin hook on a result), and ``cli`` (the top,
-which imports its commands' dependencies lazily to keep ``gyrodyn --help`` fast).
+``plotting`` draws from data (xarray datasets, arrays, duck-typed results) and imports nothing
+of gyrodyn, so a result's ``.plot()`` hook imports downwards. Imports inside functions may
+reach a higher layer only in ``cli`` (the top, which imports its commands' dependencies
+lazily to keep ``gyrodyn --help`` fast).
 """
 
 from __future__ import annotations
@@ -27,20 +28,19 @@ import gyrodyn
 SRC = Path(__file__).resolve().parents[1] / "src" / "gyrodyn"
 
 LAYERS = (
-    ("constants", "errors", "units"),
+    ("constants", "errors", "units", "plotting"),
     ("symbolic", "stability", "bounds"),
     ("scenarios",),
     ("models",),
     ("analysis",),
     ("sweep",),
-    ("plotting",),
     ("reproduce",),
     ("report",),
     ("cli",),
 )
 RANK = {name: rank for rank, group in enumerate(LAYERS) for name in group}
 
-#: Function-level imports of a higher layer that are fine, beyond the two sanctioned cases:
+#: Function-level imports of a higher layer that are fine, beyond the cli:
 #: (importing module, function, imported module) -> why. None were found when this test was
 #: written; add one only with its reason.
 ALLOWED_LAZY_UPWARD: dict[tuple[str, str, str], str] = {}
@@ -132,8 +132,6 @@ def test_function_level_upward_imports_are_sanctioned():
             continue
         if RANK[_layer(imp.target)] <= RANK[_layer(imp.module)]:
             continue
-        if imp.function == "plot" and imp.target.startswith("gyrodyn.plotting"):
-            continue  # the result's .plot() hook
         key = (imp.module, imp.function, imp.target)
         if key in ALLOWED_LAZY_UPWARD:
             used.add(key)
@@ -232,3 +230,18 @@ def test_subpackage_has_a_docstring(package):
 
 def test_package_has_a_docstring():
     assert gyrodyn.__doc__ and "solve_floquet" in gyrodyn.__doc__
+
+
+def test_plotting_imports_nothing_of_gyrodyn():
+    """The drawing layer depends on matplotlib and the data only: no import of another
+    gyrodyn subpackage, at any level, and so no circle with the results that it draws."""
+    bad = [f"{i.module}:{i.line} -> {i.target}" for i in _all_imports()
+           if _layer(i.module) == "plotting" and _layer(i.target) != "plotting"]  # fmt: skip
+    assert bad == []
+
+
+def test_chart_colours_name_every_reciprocal_verdict():
+    from gyrodyn.plotting.chart import VERDICT_COLOURS
+    from gyrodyn.stability.lyapunov import ReciprocalVerdict
+
+    assert list(VERDICT_COLOURS)[1:] == [v.name for v in ReciprocalVerdict]

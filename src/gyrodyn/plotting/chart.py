@@ -4,18 +4,17 @@ from __future__ import annotations
 
 import numpy as np
 
-from gyrodyn.stability.lyapunov import ReciprocalVerdict
-
 __all__ = ["VERDICT_COLOURS", "plot_stability_chart"]
 
 #: Colour of each verdict (and of points whose integration failed).
 VERDICT_COLOURS = {
     "FAILED": "#000000",
-    ReciprocalVerdict.STABLE.name: "#d9f0d3",
-    ReciprocalVerdict.UNSTABLE_REAL_POSITIVE.name: "#d6604d",
-    ReciprocalVerdict.UNSTABLE_REAL_NEGATIVE.name: "#4393c3",
-    ReciprocalVerdict.UNSTABLE_COMPLEX.name: "#f4a582",
-    ReciprocalVerdict.UNDECIDED.name: "#bababa",
+    # the members of gyrodyn.stability.ReciprocalVerdict, in its order (codes 0..4)
+    "STABLE": "#d9f0d3",
+    "UNSTABLE_REAL_POSITIVE": "#d6604d",
+    "UNSTABLE_REAL_NEGATIVE": "#4393c3",
+    "UNSTABLE_COMPLEX": "#f4a582",
+    "UNDECIDED": "#bababa",
 }
 _LABELS = {
     "FAILED": "integration failed",
@@ -50,8 +49,10 @@ def plot_stability_chart(ds, *, mark: tuple[float, float] | None = None, title: 
     from matplotlib.colors import BoundaryNorm, ListedColormap
     from matplotlib.patches import Patch
 
-    names = list(VERDICT_COLOURS)
-    cmap = ListedColormap([VERDICT_COLOURS[n] for n in names])
+    # code k means flag_meanings[k] (the dataset says which verdict each code is); -1 failed
+    meanings = ds["verdict"].attrs.get("flag_meanings", " ".join(list(VERDICT_COLOURS)[1:]))
+    names = ["FAILED", *str(meanings).split()]
+    cmap = ListedColormap([VERDICT_COLOURS.get(n, "#ffffff") for n in names])
     norm = BoundaryNorm(np.arange(-1.5, len(names) - 0.5), cmap.N)
     x, y = ds["x"].values, ds["y"].values
     fig, ax = plt.subplots(figsize=(7.5, 5.5), constrained_layout=True)
@@ -71,7 +72,7 @@ def plot_stability_chart(ds, *, mark: tuple[float, float] | None = None, title: 
             ax.contour(x, y, values, levels=[0.0], colors="k", linewidths=0.8, linestyles=ls)
     present = set(np.unique(verdict).astype(int).tolist())
     handles = [
-        Patch(color=VERDICT_COLOURS[n], label=_LABELS[n])
+        Patch(color=VERDICT_COLOURS.get(n, "#ffffff"), label=_LABELS.get(n, n))
         for code, n in enumerate(names, start=-1)
         if code in present
     ]

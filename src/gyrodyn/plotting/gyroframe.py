@@ -4,12 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from gyrodyn.models.gyroframe import GyroframeTrajectory
-
 __all__ = ["plot_damped_response", "plot_first_integral", "plot_gyroframe_trajectory"]
 
 
-def plot_gyroframe_trajectory(trajectory: GyroframeTrajectory, *, title: str | None = None):
+def plot_gyroframe_trajectory(trajectory, *, title: str | None = None):
     """Angles, gyro angle error, trihedron rate against nu, and the first integral.
 
     Returns

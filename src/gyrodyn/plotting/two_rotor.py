@@ -2,19 +2,14 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
-
-if TYPE_CHECKING:
-    from gyrodyn.models.two_rotor_gyrocompass import TwoRotorTrajectory
 
 __all__ = ["plot_two_rotor_trajectory"]
 
 _ARCMIN_PER_RAD = 60.0 * 180.0 / np.pi
 
 
-def plot_two_rotor_trajectory(trajectory: TwoRotorTrajectory, *, title: str | None = None):
+def plot_two_rotor_trajectory(trajectory, *, title: str | None = None):
     """Deviations, energy-norm amplification, Omega^2 against the band (nu^2, p^2), course.
 
     Parameters
