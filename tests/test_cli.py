@@ -100,7 +100,7 @@ def test_floquet_units_and_forms():
         (["--circulation-period", "-4min"], "period"),
         (["--circulation-period", "0s"], "period"),
         (["--Pl", "0 g cm"], "Pl"),
-        (["--s", "-200 g cm"], "s (spring"),
+        (["--s", "-200 g cm"], "--s: got -0.0196133 N m/rad"),
         (["--2B", "-1 g cm s"], "2B"),
         (["--form", "weird"], "--form"),
     ],

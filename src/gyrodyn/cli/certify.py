@@ -9,7 +9,15 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from gyrodyn.cli.common import fail
+from gyrodyn.cli.common import (
+    PL_DEFAULT,
+    S_DEFAULT,
+    TWO_B_DEFAULT,
+    PlOption,
+    StiffnessOption,
+    TwoBOption,
+    fail,
+)
 from gyrodyn.errors import InputError
 
 certify_app = typer.Typer(
@@ -45,11 +53,9 @@ def certify_two_rotor_cmd(
     speed: Annotated[str, typer.Option(help="Ship speed.")] = "30kn",
     circulation_period: Annotated[str, typer.Option(help="Circulation period T.")] = "4min",
     initial_course: Annotated[str, typer.Option(help="Course at t = 0.")] = "0deg",
-    Pl: Annotated[str, typer.Option("--Pl", help="Pendulous moment.")] = "4550 gf*cm",
-    s: Annotated[str, typer.Option("--s", help="Spring stiffness (torque per rad).")] = "200 gf*cm",
-    two_B: Annotated[str, typer.Option("--2B", help="Angular momentum, both rotors.")] = (
-        "21e4 gf*cm*s"
-    ),
+    Pl: PlOption = PL_DEFAULT,
+    s: StiffnessOption = S_DEFAULT,
+    two_B: TwoBOption = TWO_B_DEFAULT,
     latitude_range: Annotated[
         str | None, typer.Option(help="A box instead: LO:HI, e.g. 79.9deg:80.1deg.")
     ] = None,

@@ -11,7 +11,15 @@ import typer
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
-from gyrodyn.cli.common import fail
+from gyrodyn.cli.common import (
+    PL_DEFAULT,
+    S_DEFAULT,
+    TWO_B_DEFAULT,
+    PlOption,
+    StiffnessOption,
+    TwoBOption,
+    fail,
+)
 from gyrodyn.errors import InputError
 
 chart_app = typer.Typer(help="Stability charts over parameter planes.", no_args_is_help=True)
@@ -29,11 +37,9 @@ def chart_two_rotor(
     speed: Annotated[str, typer.Option(help="Fixed ship speed.")] = "30kn",
     circulation_period: Annotated[str, typer.Option(help="Fixed circulation period.")] = "4min",
     initial_course: Annotated[str, typer.Option(help="Course at t = 0.")] = "0deg",
-    Pl: Annotated[str, typer.Option("--Pl", help="Pendulous moment.")] = "4550 gf*cm",
-    s: Annotated[str, typer.Option("--s", help="Spring stiffness (torque per rad).")] = "200 gf*cm",
-    two_B: Annotated[str, typer.Option("--2B", help="Angular momentum, both rotors.")] = (
-        "21e4 gf*cm*s"
-    ),
+    Pl: PlOption = PL_DEFAULT,
+    s: StiffnessOption = S_DEFAULT,
+    two_B: TwoBOption = TWO_B_DEFAULT,
     form: Annotated[str, typer.Option(help="simplified (4.5), exact (2.3) or full (1.2).")] = (
         "simplified"
     ),

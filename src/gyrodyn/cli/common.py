@@ -1,6 +1,10 @@
-"""What every command shares: bad input is one line on stderr and exit code 2."""
+"""What every command shares: option types, parsing helpers, one-line errors (exit code 2)."""
 
 from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Annotated
 
 import typer
 from rich.console import Console
@@ -8,7 +12,39 @@ from rich.markup import escape
 
 from gyrodyn.errors import InputError
 
-__all__ = ["fail"]
+__all__ = [
+    "PL_DEFAULT",
+    "S_DEFAULT",
+    "TWO_B_DEFAULT",
+    "PlOption",
+    "ScenarioOption",
+    "StiffnessOption",
+    "TurnRateOption",
+    "TwoBOption",
+    "fail",
+    "parse_compass",
+    "progress_bar",
+    "voyage_from_options",
+    "warn",
+]
+
+#: The two-rotor compass of Koshlyakov 1959, sect. 4 (g = gram-force, as the paper writes).
+PL_DEFAULT, S_DEFAULT, TWO_B_DEFAULT = "4550 gf*cm", "200 gf*cm", "21e4 gf*cm*s"
+PlOption = Annotated[
+    str, typer.Option("--Pl", help="Pendulous moment (g = gram-force), e.g. '4550 g cm'.")
+]
+StiffnessOption = Annotated[
+    str, typer.Option("--s", help="Spring stiffness, torque per rad, e.g. '200 g cm'.")
+]
+TwoBOption = Annotated[
+    str, typer.Option("--2B", help="Angular momentum of both rotors, e.g. '21e4 g cm s'.")
+]
+ScenarioOption = Annotated[
+    Path | None, typer.Option(help="Voyage file (TOML), see examples/. Overrides the flags.")
+]
+TurnRateOption = Annotated[
+    str, typer.Option(help="Steady rate of turn, negative to port, e.g. '-1.5 deg/s'.")
+]
 
 
 def fail(exc: InputError) -> None:
@@ -18,3 +54,81 @@ def fail(exc: InputError) -> None:
         f"[red]error:[/] {escape(str(exc))}", highlight=False
     )
     raise typer.Exit(code=2)
+
+
+def warn(messages) -> None:
+    """Print each distinct warning message once on stderr."""
+    for text in sorted({str(m) for m in messages}):
+        Console(stderr=True, soft_wrap=True).print(
+            f"[yellow]warning:[/] {escape(text)}", highlight=False
+        )
+
+
+def as_option(exc: InputError, option: str) -> InputError:
+    """The same error under the name the user typed (a model names its own parameters)."""
+    return InputError(option, exc.problem, exc.allowed, exc.hint)
+
+
+def parse_compass(Pl: str, s: str, two_B: str):
+    """The ``TwoRotorGyrocompass`` of the --Pl, --s, --2B options (errors name the option)."""
+    from gyrodyn.models.two_rotor_gyrocompass import TwoRotorGyrocompass
+    from gyrodyn.units import parse_quantity
+
+    params = (
+        parse_quantity(Pl, "torque", "--Pl"),
+        parse_quantity(s, "torque", "--s"),
+        parse_quantity(two_B, "angular_momentum", "--2B"),
+    )
+    try:
+        return TwoRotorGyrocompass(*params)
+    except InputError as exc:
+        raise as_option(exc, "--" + exc.parameter.split(" ")[0]) from None
+
+
+def voyage_from_options(
+    scenario: Path | None, latitude: str, speed: str, course: str, turn_rate: str,
+    default_duration_s: float,
+):  # fmt: skip
+    """The voyage of a ``simulate`` command: the scenario file, or a steady turn from flags.
+
+    Returns
+    -------
+    maneuver : Maneuver
+    duration_s : float
+        The scenario's own duration, or ``default_duration_s``.
+    label : str
+    names : dict
+        Model parameter name -> the option (or file) the user gave it with, for messages.
+    """
+    from gyrodyn.scenarios.file import load_scenario
+    from gyrodyn.scenarios.ship import SteadyTurn
+    from gyrodyn.units import parse_quantity
+
+    if scenario is not None:
+        sc = load_scenario(scenario)
+        # the voyage's own values: name the file, not a flag the user did not give
+        names = dict.fromkeys(("latitude", "ship speed"), f"--scenario {scenario}")
+        return sc.maneuver, sc.duration_s, sc.name, names
+    lat = parse_quantity(latitude, "angle", "--latitude")
+    v = parse_quantity(speed, "speed", "--speed")
+    c = parse_quantity(course, "angle", "--course")
+    r = parse_quantity(turn_rate, "angular_rate", "--turn-rate")
+    names = {"latitude": "--latitude", "ship speed": "--speed"}
+    try:
+        maneuver = SteadyTurn(lat, v, c, r)
+    except InputError as exc:
+        option = names.get(exc.parameter)
+        raise as_option(exc, option) if option else exc from None
+    label = f"{latitude}, {speed}, course {course}, turn {turn_rate}"
+    return maneuver, default_duration_s, label, names
+
+
+def progress_bar(label: str, *, quiet: bool):
+    """A rich progress bar on stderr; silent with ``quiet`` (e.g. --json) or without a TTY."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    return Progress(
+        TextColumn(label), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
+        TimeRemainingColumn(), console=Console(stderr=True), transient=True,
+        disable=quiet or not sys.stderr.isatty(),
+    )  # fmt: skip

@@ -3,15 +3,19 @@
 from __future__ import annotations
 
 import json
-import sys
 from pathlib import Path
 from typing import Annotated
 
 import typer
 from rich.console import Console
-from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
-from gyrodyn.cli.common import fail
+from gyrodyn.cli.common import (
+    ScenarioOption,
+    TurnRateOption,
+    fail,
+    progress_bar,
+    voyage_from_options,
+)
 from gyrodyn.errors import InputError
 
 derive_app = typer.Typer(help="Print derived equations (SymPy).", no_args_is_help=True)
@@ -73,15 +77,11 @@ def derive_gyroframe(
 
 @simulate_app.command("gyroframe")
 def simulate_gyroframe_cmd(
-    scenario: Annotated[
-        Path | None, typer.Option(help="Voyage file (TOML), see examples/. Overrides the flags.")
-    ] = None,
+    scenario: ScenarioOption = None,
     latitude: Annotated[str, typer.Option(help="Start latitude.")] = "60deg",
     speed: Annotated[str, typer.Option(help="Ship speed.")] = "20kn",
     course: Annotated[str, typer.Option(help="Course (0deg North, 90deg East).")] = "90deg",
-    turn_rate: Annotated[
-        str, typer.Option(help="Steady rate of turn, negative to port, e.g. '0.5 deg/s'.")
-    ] = "0 deg/s",
+    turn_rate: TurnRateOption = "0 deg/s",
     duration: Annotated[str | None, typer.Option(help="Length of the run, e.g. 3h.")] = None,
     H: Annotated[str, typer.Option("--H", help="Angular momentum of each gyro.")] = "10 N*m*s",
     mass: Annotated[str, typer.Option(help="Mass of the frame.")] = "10 kg",
@@ -104,8 +104,6 @@ def simulate_gyroframe_cmd(
     import numpy as np
 
     from gyrodyn.models.gyroframe import Gyroframe, TrihedronMotion, simulate_gyroframe
-    from gyrodyn.scenarios.file import load_scenario
-    from gyrodyn.scenarios.ship import SteadyTurn
     from gyrodyn.units import parse_quantity
 
     try:
@@ -119,16 +117,9 @@ def simulate_gyroframe_cmd(
             parse_quantity(arm, "length", "--arm"),
             damping_N_m_s=(damping,) * 4,
         )
-        if scenario is not None:
-            sc = load_scenario(scenario)
-            maneuver, total, label = sc.maneuver, sc.duration_s, sc.name
-        else:
-            lat = parse_quantity(latitude, "angle", "--latitude")
-            v = parse_quantity(speed, "speed", "--speed")
-            c = parse_quantity(course, "angle", "--course")
-            r = parse_quantity(turn_rate, "angular_rate", "--turn-rate")
-            maneuver = SteadyTurn(lat, v, c, r)
-            total, label = 3 * 3600.0, f"{latitude}, {speed}, course {course}, turn {turn_rate}"
+        maneuver, total, label, _ = voyage_from_options(
+            scenario, latitude, speed, course, turn_rate, default_duration_s=3 * 3600.0
+        )
         if duration is not None:
             total = parse_quantity(duration, "time", "--duration")
         offsets = [
@@ -142,11 +133,7 @@ def simulate_gyroframe_cmd(
         ]
         motion = TrihedronMotion.from_maneuver(maneuver)
         motion = TrihedronMotion(motion.function, label)
-        progress = Progress(
-            TextColumn("simulating"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
-            TimeRemainingColumn(), console=Console(stderr=True), transient=True,
-            disable=as_json or not sys.stderr.isatty(),
-        )  # fmt: skip
+        progress = progress_bar("simulating", quiet=as_json)
         with progress:
             task = progress.add_task("run", total=total)
 

@@ -20,7 +20,17 @@ from rich.markup import escape
 import gyrodyn.cli.two_rotor  # noqa: F401 (registers the command)
 from gyrodyn.cli.certify import certify_app
 from gyrodyn.cli.chart import chart_app
-from gyrodyn.cli.common import fail
+from gyrodyn.cli.common import (
+    PL_DEFAULT,
+    S_DEFAULT,
+    TWO_B_DEFAULT,
+    PlOption,
+    StiffnessOption,
+    TwoBOption,
+    fail,
+    parse_compass,
+    warn,
+)
 from gyrodyn.cli.gimbal import drift_app
 from gyrodyn.cli.gyroframe import derive_app, simulate_app
 from gyrodyn.errors import GyrodynWarning, InputError
@@ -136,15 +146,9 @@ def floquet_two_rotor(
     circulation_period: Annotated[
         str, typer.Option(help="Circulation period T, e.g. 4min.")
     ] = "4min",
-    Pl: Annotated[
-        str, typer.Option("--Pl", help="Pendulous moment (g = gram-force), e.g. '4550 g cm'.")
-    ] = "4550 gf*cm",
-    s: Annotated[
-        str, typer.Option("--s", help="Spring stiffness, torque per rad, e.g. '200 g cm'.")
-    ] = "200 gf*cm",
-    two_B: Annotated[
-        str, typer.Option("--2B", help="Angular momentum of both rotors, e.g. '21e4 g cm s'.")
-    ] = "21e4 gf*cm*s",
+    Pl: PlOption = PL_DEFAULT,
+    s: StiffnessOption = S_DEFAULT,
+    two_B: TwoBOption = TWO_B_DEFAULT,
     form: Annotated[
         str, typer.Option(help="simplified (4.5), exact (2.3) or full (1.2).")
     ] = "simplified",
@@ -157,7 +161,6 @@ def floquet_two_rotor(
     """Monodromy matrix, multipliers and Lyapunov's verdict (3.8) for the two-rotor compass
     (Koshlyakov 1959) on successive circulations to port."""
     from gyrodyn.analysis.two_rotor import analyze_two_rotor
-    from gyrodyn.models.two_rotor_gyrocompass import TwoRotorGyrocompass
     from gyrodyn.report.text import floquet_table
     from gyrodyn.units import parse_quantity
 
@@ -166,11 +169,7 @@ def floquet_two_rotor(
             raise InputError("--form", f"got {form!r}", "simplified, exact or full")
         if not (0 < rtol < 1e-3):
             raise InputError("--rtol", f"got {rtol!r}", "0 < rtol < 1e-3")
-        compass = TwoRotorGyrocompass(
-            parse_quantity(Pl, "torque", "--Pl"),
-            parse_quantity(s, "torque", "--s"),
-            parse_quantity(two_B, "angular_momentum", "--2B"),
-        )
+        compass = parse_compass(Pl, s, two_B)
         lat = parse_quantity(latitude, "angle", "--latitude")
         v = parse_quantity(speed, "speed", "--speed")
         T = parse_quantity(circulation_period, "time", "--circulation-period")
@@ -182,10 +181,7 @@ def floquet_two_rotor(
             )
     except InputError as exc:
         fail(exc)
-    for w in {str(w.message) for w in caught}:
-        Console(stderr=True, soft_wrap=True).print(
-            f"[yellow]warning:[/] {escape(w)}", highlight=False
-        )
+    warn(w.message for w in caught)
     _emit(result.to_dict(), as_json, floquet_table)
 
 

@@ -3,52 +3,49 @@
 from __future__ import annotations
 
 import json
-import sys
 import warnings
 from pathlib import Path
 from typing import Annotated
 
 import typer
 from rich.console import Console
-from rich.markup import escape
-from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
-from gyrodyn.cli.common import fail
+from gyrodyn.cli.common import (
+    PL_DEFAULT,
+    S_DEFAULT,
+    TWO_B_DEFAULT,
+    PlOption,
+    ScenarioOption,
+    StiffnessOption,
+    TurnRateOption,
+    TwoBOption,
+    as_option,
+    fail,
+    parse_compass,
+    progress_bar,
+    voyage_from_options,
+    warn,
+)
 from gyrodyn.cli.gyroframe import simulate_app
 from gyrodyn.errors import GyrodynWarning, InputError
 
 __all__ = ["simulate_two_rotor_cmd"]
 
 
-def _as_option(exc: InputError, option: str) -> InputError:
-    """The same error under the name the user typed (the model names its own parameters)."""
-    return InputError(option, exc.problem, exc.allowed, exc.hint)
-
-
 @simulate_app.command("two-rotor")
 def simulate_two_rotor_cmd(
-    scenario: Annotated[
-        Path | None, typer.Option(help="Voyage file (TOML), see examples/. Overrides the flags.")
-    ] = None,
+    scenario: ScenarioOption = None,
     latitude: Annotated[str, typer.Option(help="Start latitude.")] = "80deg",
     speed: Annotated[str, typer.Option(help="Ship speed.")] = "30kn",
     course: Annotated[str, typer.Option(help="Course (0deg North, 90deg East).")] = "0deg",
-    turn_rate: Annotated[
-        str, typer.Option(help="Steady rate of turn, negative to port, e.g. '-1.5 deg/s'.")
-    ] = "0 deg/s",
+    turn_rate: TurnRateOption = "0 deg/s",
     duration: Annotated[
         str | None,
         typer.Option(help="Length of the run, e.g. 2h (default: the scenario's, or 2h)."),
     ] = None,
-    Pl: Annotated[
-        str, typer.Option("--Pl", help="Pendulous moment (g = gram-force), e.g. '4550 g cm'.")
-    ] = "4550 gf*cm",
-    s: Annotated[
-        str, typer.Option("--s", help="Spring stiffness, torque per rad, e.g. '200 g cm'.")
-    ] = "200 gf*cm",
-    two_B: Annotated[
-        str, typer.Option("--2B", help="Angular momentum of both rotors, e.g. '21e4 g cm s'.")
-    ] = "21e4 gf*cm*s",
+    Pl: PlOption = PL_DEFAULT,
+    s: StiffnessOption = S_DEFAULT,
+    two_B: TwoBOption = TWO_B_DEFAULT,
     form: Annotated[
         str, typer.Option(help="full (1.2), exact (2.3) or simplified (4.5).")
     ] = "full",
@@ -77,9 +74,7 @@ def simulate_two_rotor_cmd(
     (swing-up), Omega^2 against the band nu^2 < Omega^2 < p^2; time histories and a plot."""
     import numpy as np
 
-    from gyrodyn.models.two_rotor_gyrocompass import TwoRotorGyrocompass, simulate_two_rotor
-    from gyrodyn.scenarios.file import load_scenario
-    from gyrodyn.scenarios.ship import SteadyTurn
+    from gyrodyn.models.two_rotor_gyrocompass import simulate_two_rotor
     from gyrodyn.units import parse_quantity
 
     try:
@@ -89,32 +84,10 @@ def simulate_two_rotor_cmd(
             raise InputError("--form", f"got {form!r}", "full, exact or simplified")
         if not (0 < rtol < 1e-3):
             raise InputError("--rtol", f"got {rtol!r}", "0 < rtol < 1e-3")
-        params = (
-            parse_quantity(Pl, "torque", "--Pl"),
-            parse_quantity(s, "torque", "--s"),
-            parse_quantity(two_B, "angular_momentum", "--2B"),
+        compass = parse_compass(Pl, s, two_B)
+        maneuver, total, label, names = voyage_from_options(
+            scenario, latitude, speed, course, turn_rate, default_duration_s=2 * 3600.0
         )
-        try:
-            compass = TwoRotorGyrocompass(*params)
-        except InputError as exc:
-            raise _as_option(exc, "--" + exc.parameter.split(" ")[0]) from None
-        if scenario is not None:
-            sc = load_scenario(scenario)
-            maneuver, total, label = sc.maneuver, sc.duration_s, sc.name
-            # the voyage's own values: name the file, not a flag the user did not give
-            names = dict.fromkeys(("latitude", "ship speed"), f"--scenario {scenario}")
-        else:
-            lat = parse_quantity(latitude, "angle", "--latitude")
-            v = parse_quantity(speed, "speed", "--speed")
-            c = parse_quantity(course, "angle", "--course")
-            r = parse_quantity(turn_rate, "angular_rate", "--turn-rate")
-            try:
-                maneuver = SteadyTurn(lat, v, c, r)
-            except InputError as exc:
-                option = {"latitude": "--latitude", "ship speed": "--speed"}.get(exc.parameter)
-                raise _as_option(exc, option) if option else exc from None
-            total, label = 2 * 3600.0, f"{latitude}, {speed}, course {course}, turn {turn_rate}"
-            names = {"latitude": "--latitude", "ship speed": "--speed"}
         if duration is not None:
             total = parse_quantity(duration, "time", "--duration")
         names["duration"] = "--duration"
@@ -124,11 +97,7 @@ def simulate_two_rotor_cmd(
                          (delta0, "delta0"))
         ]  # fmt: skip
         names["initial state"] = "--alpha0/--beta0/--gamma0/--delta0"
-        progress = Progress(
-            TextColumn("simulating"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
-            TimeRemainingColumn(), console=Console(stderr=True), transient=True,
-            disable=as_json or not sys.stderr.isatty(),
-        )  # fmt: skip
+        progress = progress_bar("simulating", quiet=as_json)
         with warnings.catch_warnings(record=True) as caught, progress:
             warnings.simplefilter("always", GyrodynWarning)
             task = progress.add_task("run", total=total)
@@ -140,14 +109,11 @@ def simulate_two_rotor_cmd(
                 )  # fmt: skip
             except InputError as exc:
                 option = names.get(exc.parameter)
-                raise _as_option(exc, option) if option else exc from None
+                raise as_option(exc, option) if option else exc from None
     except InputError as exc:
         fail(exc)
     warned = sorted({str(w.message) for w in caught if issubclass(w.category, GyrodynWarning)})
-    for w in warned:
-        Console(stderr=True, soft_wrap=True).print(
-            f"[yellow]warning:[/] {escape(w)}", highlight=False
-        )
+    warn(warned)
 
     import matplotlib
 
