@@ -56,7 +56,7 @@ def test_simulate_flags_write_netcdf_csv_and_plot(tmp_path):
     summary = json.loads(res.stdout)
     assert summary["status"] == "COMPLETED" and summary["duration_s"] == pytest.approx(1200.0)
     assert 0.05 < summary["max_tilt_deg"] < 90
-    ds = xr.open_dataset(tmp_path / "gyroframe.nc", engine="scipy")
+    ds = xr.open_dataset(tmp_path / "gyroframe.nc")
     assert {"alpha", "beta", "gamma", "epsilon", "v", "omega", "V"} <= set(ds.data_vars)
     assert ds["beta"].attrs["units"] == "deg" and float(ds["beta"][0]) == pytest.approx(0.1)
     assert (tmp_path / "gyroframe.csv").stat().st_size > 0

@@ -26,6 +26,7 @@ __all__ = [
     "progress_bar",
     "voyage_from_options",
     "warn",
+    "write_histories",
 ]
 
 #: The two-rotor compass of Koshlyakov 1959, sect. 4 (g = gram-force, as the paper writes).
@@ -132,3 +133,43 @@ def progress_bar(label: str, *, quiet: bool):
         TimeRemainingColumn(), console=Console(stderr=True), transient=True,
         disable=quiet or not sys.stderr.isatty(),
     )  # fmt: skip
+
+
+def write_histories(run, out: Path, stem: str, fmt: str) -> list[str]:
+    """Write a simulation's ``to_xarray()`` (NetCDF and/or CSV) and its ``plot()`` (PNG).
+
+    Parameters
+    ----------
+    run : a trajectory with ``to_xarray()`` and ``plot()``
+    out : Path
+        Output directory (created).
+    stem : str
+        File stem, e.g. ``"gyroframe"`` -> ``gyroframe.nc``, ``.csv``, ``.png``.
+    fmt : {"netcdf", "csv", "both"}
+
+    Returns
+    -------
+    list of str
+        The files written.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out.mkdir(parents=True, exist_ok=True)
+    ds = run.to_xarray()
+    files = []
+    if fmt in ("netcdf", "both"):
+        ds.to_netcdf(out / f"{stem}.nc", engine="netcdf4")
+        files.append(str(out / f"{stem}.nc"))
+    if fmt in ("csv", "both"):
+        ds.to_dataframe().to_csv(out / f"{stem}.csv")
+        files.append(str(out / f"{stem}.csv"))
+    fig, _ = run.plot()
+    try:
+        fig.savefig(out / f"{stem}.png", dpi=110)
+    finally:
+        plt.close(fig)
+    files.append(str(out / f"{stem}.png"))
+    return files

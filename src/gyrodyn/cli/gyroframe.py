@@ -15,6 +15,7 @@ from gyrodyn.cli.common import (
     fail,
     progress_bar,
     voyage_from_options,
+    write_histories,
 )
 from gyrodyn.errors import InputError
 
@@ -148,23 +149,7 @@ def simulate_gyroframe_cmd(
     except InputError as exc:
         fail(exc)
 
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from gyrodyn.plotting.gyroframe import plot_gyroframe_trajectory
-
-    out.mkdir(parents=True, exist_ok=True)
-    ds = run.to_xarray()
-    files = []
-    if fmt in ("netcdf", "both"):
-        ds.to_netcdf(out / "gyroframe.nc", engine="scipy")
-        files.append(str(out / "gyroframe.nc"))
-    if fmt in ("csv", "both"):
-        ds.to_dataframe().to_csv(out / "gyroframe.csv")
-        files.append(str(out / "gyroframe.csv"))
-    fig, _ = plot_gyroframe_trajectory(run)
-    fig.savefig(out / "gyroframe.png", dpi=110)
-    files.append(str(out / "gyroframe.png"))
+    files = write_histories(run, out, "gyroframe", fmt)
     tilt = float(np.degrees(np.max(np.abs(run.state[:, 1:3]))))  # beta, gamma
     azimuth = float(np.degrees(np.max(np.abs(run.state[:, 0]))))
     omega_over_nu = float(np.max(np.abs(run.omega_rad_s) / frame.nu_rad_s(run.v_m_s)))

@@ -25,6 +25,7 @@ from gyrodyn.cli.common import (
     progress_bar,
     voyage_from_options,
     warn,
+    write_histories,
 )
 from gyrodyn.cli.gyroframe import simulate_app
 from gyrodyn.errors import GyrodynWarning, InputError
@@ -115,27 +116,7 @@ def simulate_two_rotor_cmd(
     warned = sorted({str(w.message) for w in caught if issubclass(w.category, GyrodynWarning)})
     warn(warned)
 
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    out.mkdir(parents=True, exist_ok=True)
-    ds = run.to_xarray()
-    files = []
-    if fmt in ("netcdf", "both"):
-        try:
-            ds.to_netcdf(out / "two_rotor.nc", engine="netcdf4")
-        except (ImportError, ValueError):  # netCDF4 not installed: NetCDF-3 via SciPy
-            ds.to_netcdf(out / "two_rotor.nc", engine="scipy")
-        files.append(str(out / "two_rotor.nc"))
-    if fmt in ("csv", "both"):
-        ds.to_dataframe().to_csv(out / "two_rotor.csv")
-        files.append(str(out / "two_rotor.csv"))
-    fig, _ = run.plot()
-    fig.savefig(out / "two_rotor.png", dpi=110)
-    plt.close(fig)
-    files.append(str(out / "two_rotor.png"))
+    files = write_histories(run, out, "two_rotor", fmt)
     peak_deg = np.degrees(np.max(np.abs(run.angles_rad), axis=0))
     in_band = (run.nu_rad_s**2 < run.Omega_rad_s**2) & (run.Omega_rad_s**2 < run.p2_per_s2)
     summary = {

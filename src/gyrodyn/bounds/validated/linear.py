@@ -344,21 +344,7 @@ def _enclose_once(
     order: int | None = None,
     target_width: float | None = None,
 ) -> MonodromyEnclosure:
-    """Enclose the monodromy matrix ``X(T)`` of ``X' = A(t) X``, ``X(0) = I``.
-
-    Parameters
-    ----------
-    system : BallTrigSystem or BallAnalyticSystem
-    prec : int
-        Working precision (bits), 53 and up.
-    order : int, optional
-        Taylor order; default grows with the precision (about prec / 2.2).
-    target_width : float, optional
-        Aim for steps whose remainder is about this wide (default: a few ulps at ``prec``).
-
-    Returns
-    -------
-    MonodromyEnclosure
+    """One attempt of :func:`enclose_monodromy` at the fixed precision ``prec``.
 
     Raises
     ------
