@@ -30,6 +30,7 @@ from gyrodyn.stability import (
     reciprocal_invariants,
     reciprocal_multipliers,
     reciprocity_residual,
+    solve_floquet,
     symplecticity_residual,
     tableaus,
     verdicts,
@@ -597,3 +598,32 @@ def test_max_amplification_batched_and_weighted():
     assert amp.shape == (3,)
     np.testing.assert_allclose(amp, np.exp(rates * 1.5), rtol=1e-8)
     np.testing.assert_allclose(t_at, 1.5, rtol=1e-14)
+
+
+def test_solution_past_overflow_keeps_invariants_multipliers_and_growth():
+    """A Hamiltonian system whose monodromy matrix outgrows 1e100 in one period (stored as
+    M exp(-log_scale)): A1 = -tr M, the log multipliers and the growth rate are those of
+    the exact M = exp(A T) = [[cosh T, sinh T], [sinh T, cosh T]] (+) rotation by T."""
+    A0 = np.zeros((4, 4))
+    A0[0, 1] = A0[1, 0] = 1.0  # a hyperbolic pair +-1
+    A0[2, 3], A0[3, 2] = 1.0, -1.0  # an elliptic pair +-i
+    J = np.zeros((4, 4))
+    J[0, 1], J[1, 0], J[2, 3], J[3, 2] = 1.0, -1.0, 1.0, -1.0
+    T = 300.0
+    system = LinearPeriodicSystem(
+        lambda t: np.broadcast_to(A0, (*np.shape(t), 4, 4)), T, 4, J, "hyperbolic", harmonics=0
+    )
+    sol = solve_floquet(system)
+    assert float(sol.monodromy.log_scale) > 0  # the matrix was renormalized
+    # -tr M = -(2 cosh T + 2 cos T), dominated by e^T
+    assert float(sol.A1) == pytest.approx(-(2 * math.cosh(T) + 2 * math.cos(T)), rel=1e-9)
+    logs = sol.log_multipliers
+    assert logs[0].real == pytest.approx(T, rel=1e-12)
+    assert logs[3].real == pytest.approx(-T, rel=1e-12)
+    np.testing.assert_allclose(np.abs(logs[1:3].real), 0.0, atol=1e-9)
+    # the elliptic pair e^(+-iT): arguments +-T modulo 2 pi
+    arg = abs(float(logs[1].imag))
+    assert min(abs(math.remainder(arg - T, 2 * math.pi)),
+               abs(math.remainder(arg + T, 2 * math.pi))) < 1e-9  # fmt: skip
+    assert float(sol.growth_rate) == pytest.approx(1.0, rel=1e-12)
+    assert sol.verdicts().item() is ReciprocalVerdict.UNSTABLE_REAL_POSITIVE

@@ -521,7 +521,7 @@ def test_margins_and_multipliers_agree_with_the_verdicts(tongue):
     assert np.all(ds["margin_krein"].values[unstable] < 0)
 
     rho, log_rho, growth = (ds[n].values for n in ("max_abs_rho", "log_max_abs_rho", "growth_rate"))
-    np.testing.assert_array_equal(log_rho, np.log(rho))
+    np.testing.assert_allclose(np.exp(log_rho), rho, rtol=1e-15, atol=0)  # one is the other's exp
     # Hamiltonian and stable: four simple multipliers on the unit circle, to the integration
     # error (observed ~1e-10; 1e-6 leaves room for eigenvalue conditioning)
     assert np.all(np.abs(rho[stable] - 1) < 1e-6)

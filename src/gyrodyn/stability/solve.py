@@ -109,10 +109,14 @@ class FloquetSolution:
     growth_rate: NDArray
     reciprocity_residual: NDArray
     symplecticity_residual: NDArray
+    log_rho: NDArray | None = None
 
     @property
     def log_multipliers(self) -> NDArray:
-        """``log rho = log|rho| + i arg rho`` (complex, shape (..., 4))."""
+        """``log rho = log|rho| + i arg rho`` (complex, shape (..., 4)); finite also where
+        rho itself overflows (growth past e^230 over one period)."""
+        if self.log_rho is not None:
+            return self.log_rho
         with np.errstate(divide="ignore"):
             return np.log(np.abs(self.multipliers)) + 1j * np.angle(self.multipliers)
 
@@ -318,16 +322,60 @@ def solve_floquet(
         mult = np.linalg.eigvals(np.where(np.isfinite(M), M, 0.0))
     order = np.argsort(-np.abs(mult), axis=-1)
     mult = np.take_along_axis(mult, order, axis=-1)
+    with np.errstate(divide="ignore"):
+        log_rho = np.log(np.abs(mult)) + 1j * np.angle(mult)
+    scale = np.broadcast_to(
+        np.asarray(0.0 if res.log_scale is None else res.log_scale, dtype=float), A1.shape
+    )
+    if np.any(scale > 0):
+        A1, A2, mult, log_rho, verdict = _rescaled(
+            M, scale, A1, A2, mult, log_rho, verdict, system.symplectic_form is not None
+        )
     period = np.broadcast_to(np.asarray(system.period_s, dtype=float), A1.shape)
-    growth = np.maximum(np.log(np.abs(mult[..., 0])), 0.0) / period
+    growth = np.maximum(log_rho[..., 0].real, 0.0) / period
     growth = np.where(verdict == ReciprocalVerdict.STABLE.code, 0.0, growth)
     if system.symplectic_form is not None:
         symp = symplecticity_residual(M, system.symplectic_form)
     else:
         symp = np.full(A1.shape, np.nan)
     return FloquetSolution(
-        system, res, mult, A1, A2, verdict, growth, reciprocity_residual(M), symp
+        system, res, mult, A1, A2, verdict, growth, reciprocity_residual(M), symp, log_rho
     )
+
+
+def _rescaled(M, scale, A1, A2, mult, log_rho, verdict, symplectic: bool):
+    """Points whose monodromy matrix is stored as ``M exp(-scale)`` (it would overflow).
+
+    There ``A1 = -tr M`` and ``A2`` scale by ``e^s`` and ``e^(2s)`` (and may be +-inf), the
+    multipliers are ``e^s eig(M exp(-s))`` in log form, and the point is unstable: a matrix
+    past 1e100 cannot have its multipliers on the unit circle in double precision. For a
+    symplectic M the small multipliers are lost in the scaled matrix; they are the
+    reciprocals of the large ones, ``log(1/rho) = -log rho``.
+    """
+    big = scale > 0
+    A1, A2, mult, log_rho, verdict = (np.array(a) for a in (A1, A2, mult, log_rho, verdict))
+    s = scale[big]
+    with np.errstate(over="ignore", invalid="ignore"):
+        A1[big] = A1[big] * np.exp(s)
+        A2[big] = A2[big] * np.exp(2 * s)
+    ev = np.linalg.eigvals(np.where(np.isfinite(M[big]), M[big], 0.0))
+    with np.errstate(divide="ignore"):
+        logs = np.log(np.abs(ev)) + 1j * np.angle(ev) + s[:, None]
+    logs = np.take_along_axis(logs, np.argsort(-logs.real, axis=-1), axis=-1)
+    if symplectic:
+        logs = np.stack([logs[:, 0], logs[:, 1], -logs[:, 1], -logs[:, 0]], axis=-1)
+    log_rho[big] = logs
+    with np.errstate(over="ignore"):
+        mult[big] = np.exp(logs)
+    top = logs[:, 0]
+    V = ReciprocalVerdict
+    # the type of instability from the largest multiplier's direction
+    arg = np.abs(top.imag)
+    codes = np.where(arg < 1e-6, V.UNSTABLE_REAL_POSITIVE.code,
+                     np.where(np.pi - arg < 1e-6, V.UNSTABLE_REAL_NEGATIVE.code,
+                              V.UNSTABLE_COMPLEX.code))  # fmt: skip
+    verdict[big] = codes
+    return A1, A2, mult, log_rho, verdict
 
 
 def max_amplification(

@@ -197,13 +197,15 @@ def evaluate_points(chart: TwoRotorChart, flat_index: np.ndarray) -> dict[str, n
         # tuning and mu warnings are per chart, reported once by the caller
         warnings.simplefilter("ignore", GyrodynWarning)
         sol = solve_floquet(two_rotor_system(compass, motion, chart.form), rtol=chart.rtol)
-    rho = np.abs(sol.multipliers[..., 0])
+    log_rho = sol.log_multipliers[..., 0].real  # finite also where |rho| overflows
     ok = sol.monodromy.status == MonodromyStatus.OK.code
+    with np.errstate(over="ignore"):
+        rho = np.exp(log_rho)
     out = {
         "A1": np.where(ok, sol.A1, np.nan),
         "A2": np.where(ok, sol.A2, np.nan),
         "max_abs_rho": np.where(ok, rho, np.nan),
-        "log_max_abs_rho": np.where(ok, np.log(np.maximum(rho, 1e-300)), np.nan),
+        "log_max_abs_rho": np.where(ok, log_rho, np.nan),
         "growth_rate": np.where(ok, sol.growth_rate, np.nan),
         "verdict": np.where(ok, sol.verdict, -1),
         "general_verdict": np.where(ok, sol.general_verdict, -1),
