@@ -28,7 +28,7 @@ import gyrodyn
 SRC = Path(__file__).resolve().parents[1] / "src" / "gyrodyn"
 
 LAYERS = (
-    ("constants", "errors", "units", "plotting"),
+    ("_lazy", "constants", "errors", "units", "plotting"),
     ("symbolic", "stability", "bounds"),
     ("scenarios",),
     ("models",),
@@ -142,8 +142,8 @@ def test_function_level_upward_imports_are_sanctioned():
 
 
 def test_top_level_package_imports_nothing_of_gyrodyn_eagerly():
-    eager = [imp for imp in _imports(SRC / "__init__.py") if imp.function is None]
-    assert eager == []
+    eager = [imp.target for imp in _imports(SRC / "__init__.py") if imp.function is None]
+    assert eager == ["gyrodyn._lazy"]  # the PEP 562 machinery, no model or numerics
 
 
 def _fresh_modules(statement: str) -> set[str]:
@@ -161,8 +161,8 @@ def _heavy(modules: set[str]) -> list[str]:
 def test_import_gyrodyn_is_light():
     modules = _fresh_modules("import gyrodyn")
     assert _heavy(modules) == []
-    # nothing of the package beyond its __init__ until a name is used
-    assert sorted(m for m in modules if m.startswith("gyrodyn.")) == []
+    # nothing of the package beyond its __init__ (and the PEP 562 helper) until a name is used
+    assert sorted(m for m in modules if m.startswith("gyrodyn.")) == ["gyrodyn._lazy"]
 
 
 def test_importing_one_model_does_not_import_the_others():
@@ -208,10 +208,23 @@ def test_all_of_every_module_resolves(module):
 def test_models_exports_what_its_modules_export():
     import gyrodyn.models as models
 
-    expected = set()
-    for name in ("gimbal_gyroscope", "gyroframe", "gyroframe_derivation", "two_rotor_gyrocompass"):
+    modules = ("gimbal_gyroscope", "gyroframe", "gyroframe_derivation", "two_rotor_gyrocompass")
+    expected = set(modules)  # the modules themselves are attributes too
+    for name in modules:
         expected |= set(importlib.import_module(f"gyrodyn.models.{name}").__all__)
     assert set(models.__all__) == expected
+
+
+def test_no_public_name_is_defined_by_two_model_modules():
+    """``gyrodyn.models`` flattens its modules: one name must mean one thing."""
+    seen: dict[str, str] = {}
+    clashes = []
+    for name in ("gimbal_gyroscope", "gyroframe", "gyroframe_derivation", "two_rotor_gyrocompass"):
+        for public in importlib.import_module(f"gyrodyn.models.{name}").__all__:
+            if public in seen:
+                clashes.append(f"{public}: {seen[public]} and {name}")
+            seen[public] = name
+    assert clashes == []
 
 
 @pytest.mark.parametrize("package", ["gyrodyn", "gyrodyn.models"])
@@ -236,7 +249,8 @@ def test_plotting_imports_nothing_of_gyrodyn():
     """The drawing layer depends on matplotlib and the data only: no import of another
     gyrodyn subpackage, at any level, and so no circle with the results that it draws."""
     bad = [f"{i.module}:{i.line} -> {i.target}" for i in _all_imports()
-           if _layer(i.module) == "plotting" and _layer(i.target) != "plotting"]  # fmt: skip
+           if i.module.startswith("gyrodyn.plotting")
+           and not i.target.startswith("gyrodyn.plotting")]  # fmt: skip
     assert bad == []
 
 

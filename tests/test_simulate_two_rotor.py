@@ -23,7 +23,7 @@ from gyrodyn.cli.main import app
 from gyrodyn.constants.earth import EARTH
 from gyrodyn.errors import InputError, TuningWarning
 from gyrodyn.models.two_rotor_gyrocompass import (
-    STATE_NAMES,
+    DEVIATION_NAMES,
     TwoRotorGyrocompass,
     TwoRotorStatus,
     full_matrix,
@@ -141,7 +141,7 @@ def test_non_periodic_voyage_and_its_outputs(compass):
     assert np.degrees(run.course_rad[-1]) == pytest.approx(180.0, abs=1e-6)
     assert np.max(np.abs(run.Omega_rad_s)) > 10 * EARTH.rate_rad_s  # the turn's d(alpha*)/dt
     ds = run.to_xarray()
-    for name in (*STATE_NAMES, "x1", "x4", "speed", "course", "latitude", "Omega", "p2",
+    for name in (*DEVIATION_NAMES, "x1", "x4", "speed", "course", "latitude", "Omega", "p2",
                  "energy_norm", "amplification"):  # fmt: skip
         assert ds[name].attrs["units"] and ds[name].attrs["long_name"]
     assert ds["alpha"].attrs["units"] == "deg" and float(ds["alpha"][0]) == pytest.approx(1.0)

@@ -41,8 +41,9 @@ loads none of SymPy, xarray, Matplotlib or Numba.
 
 from __future__ import annotations
 
-import importlib
 from importlib.metadata import PackageNotFoundError, version
+
+from gyrodyn._lazy import lazy_exports
 
 try:
     __version__ = version("gyrodyn")
@@ -120,23 +121,4 @@ _EXPORTS = {
     "run_chart": "gyrodyn.sweep.chart",
 }
 
-__all__ = sorted([*_SUBMODULES, *_EXPORTS])
-
-
-def __getattr__(name: str):
-    """Import a public name or subpackage on first access (PEP 562)."""
-    if name in _EXPORTS:
-        value = getattr(importlib.import_module(_EXPORTS[name]), name)
-    elif name in _SUBMODULES:
-        value = importlib.import_module(f"{__name__}.{name}")
-    else:
-        raise AttributeError(
-            f"module 'gyrodyn' has no attribute {name!r}; the public names are listed in "
-            "gyrodyn.__all__ (more in the subpackages, e.g. gyrodyn.stability.__all__)"
-        )
-    globals()[name] = value  # cache: later lookups skip __getattr__
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted({*globals(), *__all__})
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS, _SUBMODULES)

@@ -1,23 +1,18 @@
-"""Analyses that combine a model, a manoeuvre and the stability numerics into one result."""
+"""Analyses that combine a model, a manoeuvre and the stability numerics into one result.
 
-from gyrodyn.analysis.gyroframe import TurnRateLimits, trihedron_rate_on_turn, turn_rate_limits
-from gyrodyn.analysis.two_rotor import TwoRotorFloquet, analyze_two_rotor
+The names are imported on first access (PEP 562): the drift analysis needs SymPy and
+python-flint, the two-rotor analysis Numba.
+"""
 
-__all__ = [
-    "GimbalDrift",
-    "TurnRateLimits",
-    "TwoRotorFloquet",
-    "analyze_gimbal_drift",
-    "analyze_two_rotor",
-    "trihedron_rate_on_turn",
-    "turn_rate_limits",
-]
+from gyrodyn._lazy import lazy_exports
 
-
-def __getattr__(name: str):
-    # the drift analysis needs sympy and python-flint: load it only when asked for
-    if name in ("GimbalDrift", "analyze_gimbal_drift"):
-        from gyrodyn.analysis import gimbal_drift
-
-        return getattr(gimbal_drift, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+_EXPORTS = {
+    "GimbalDrift": "gyrodyn.analysis.gimbal_drift",
+    "analyze_gimbal_drift": "gyrodyn.analysis.gimbal_drift",
+    "TurnRateLimits": "gyrodyn.analysis.gyroframe",
+    "trihedron_rate_on_turn": "gyrodyn.analysis.gyroframe",
+    "turn_rate_limits": "gyrodyn.analysis.gyroframe",
+    "TwoRotorFloquet": "gyrodyn.analysis.two_rotor",
+    "analyze_two_rotor": "gyrodyn.analysis.two_rotor",
+}
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)

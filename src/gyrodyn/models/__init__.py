@@ -14,12 +14,12 @@ others (the gyrocompass pulls Numba, the derivation SymPy).
 
 from __future__ import annotations
 
-import importlib
+from gyrodyn._lazy import lazy_exports
 
 _MODULES = ("gimbal_gyroscope", "gyroframe", "gyroframe_derivation", "two_rotor_gyrocompass")
 
-#: Public name -> its module, for the modules whose ``__all__`` is settled (the test suite
-#: checks these lists against the modules' ``__all__``).
+#: Public name -> its module (the test suite checks these lists against the modules'
+#: ``__all__``).
 _EXPORTS = {
     **dict.fromkeys(("GRAM_FORCE_CM", "GimbalGyroscope", "NutationSolution"), "gimbal_gyroscope"),
     **dict.fromkeys(
@@ -49,33 +49,29 @@ _EXPORTS = {
         ),
         "gyroframe_derivation",
     ),
+    **dict.fromkeys(
+        (
+            "DEVIATION_NAMES",
+            "FirstApproximation",
+            "Form",
+            "HighLatitudeCompass",
+            "TwoRotorCoefficients",
+            "TwoRotorGyrocompass",
+            "TwoRotorStatus",
+            "TwoRotorTrajectory",
+            "characteristic_coefficients_constant",
+            "critical_speed_m_s",
+            "energy_weights",
+            "full_matrix",
+            "simulate_two_rotor",
+            "symplectic_form_full",
+            "symplectic_form_tuned",
+            "tuned_matrix",
+            "two_rotor_coefficients",
+            "two_rotor_system",
+        ),
+        "two_rotor_gyrocompass",
+    ),
 }
-#: Exported with whatever its ``__all__`` lists (it is still growing).
-_OPEN_MODULE = "two_rotor_gyrocompass"
-
-
-def _open_names() -> list[str]:
-    return list(importlib.import_module(f"{__name__}.{_OPEN_MODULE}").__all__)
-
-
-def __getattr__(name: str):
-    """Import a model's public name on first access (PEP 562)."""
-    if name == "__all__":
-        value = sorted({*_EXPORTS, *_open_names()})
-    elif name in _EXPORTS:
-        value = getattr(importlib.import_module(f"{__name__}.{_EXPORTS[name]}"), name)
-    elif name in _MODULES:
-        value = importlib.import_module(f"{__name__}.{name}")
-    elif not name.startswith("__") and name in _open_names():
-        value = getattr(importlib.import_module(f"{__name__}.{_OPEN_MODULE}"), name)
-    else:
-        raise AttributeError(
-            f"module 'gyrodyn.models' has no attribute {name!r}; its public names are in "
-            "gyrodyn.models.__all__"
-        )
-    globals()[name] = value  # cache: later lookups skip __getattr__
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted({*globals(), *_MODULES, *__getattr__("__all__")})
+_EXPORTS = {name: f"{__name__}.{module}" for name, module in _EXPORTS.items()}
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS, _MODULES)

@@ -64,7 +64,7 @@ from gyrodyn.stability.floquet import LinearPeriodicSystem
 from gyrodyn.stability.linear import biquadratic_expm, biquadratic_roots, biquadratic_stable
 
 __all__ = [
-    "STATE_NAMES",
+    "DEVIATION_NAMES",
     "FirstApproximation",
     "Form",
     "HighLatitudeCompass",
@@ -816,8 +816,8 @@ def constant_coefficient_stable(p2: ArrayLike, nu2: ArrayLike, Omega2: ArrayLike
 # --- simulation along a voyage -----------------------------------------------------------
 
 #: Names of the perturbed-motion coordinates of Koshlyakov 1959, sect. 1.
-STATE_NAMES = ("alpha", "beta", "gamma", "delta")
-STATE_LONG_NAMES = (
+DEVIATION_NAMES = ("alpha", "beta", "gamma", "delta")
+DEVIATION_LONG_NAMES = (
     "azimuth deviation of the gyrosphere",
     "elevation of the gyrosphere's North end above the tangent plane",
     "rotation of the gyrosphere about the North-South line",
@@ -848,7 +848,7 @@ class TwoRotorTrajectory:
         ``x1 = V alpha / (R u cos phi0)``, ``x2 = beta``, ``x3 = gamma``,
         ``x4 = sin(eps0) delta / sin(phi0)`` (for "full" the same scaling ``z`` of (1.2)).
     angles_rad : ndarray, shape (n, 4)
-        The paper's deviations ``(alpha, beta, gamma, delta)`` (rad), see :data:`STATE_NAMES`.
+        The paper's deviations ``(alpha, beta, gamma, delta)`` (rad), see :data:`DEVIATION_NAMES`.
     speed_m_s, course_rad, latitude_rad : ndarray, shape (n,)
         The ship's speed, course (from North towards East, in [0, 2 pi)) and latitude.
     absolute_speed_m_s : ndarray, shape (n,)
@@ -915,7 +915,9 @@ class TwoRotorTrajectory:
         deg = np.degrees(self.angles_rad)
         data = {
             name: (("t",), deg[:, k], {"units": "deg", "long_name": long})
-            for k, (name, long) in enumerate(zip(STATE_NAMES, STATE_LONG_NAMES, strict=True))
+            for k, (name, long) in enumerate(
+                zip(DEVIATION_NAMES, DEVIATION_LONG_NAMES, strict=True)
+            )
         }
         x_long = (
             "x1 = V alpha / (R u cos phi0), scaled azimuth deviation (2.1)",
@@ -1073,7 +1075,7 @@ def simulate_two_rotor(
         Length of the run (s), > 0.
     initial_state_rad : array_like, shape (4,), optional
         The initial deviation ``(alpha, beta, gamma, delta)`` (rad) from the equilibrium,
-        see :data:`STATE_NAMES`; default an azimuth deviation alpha = 1 deg.
+        see :data:`DEVIATION_NAMES`; default an azimuth deviation alpha = 1 deg.
     form : {"full", "exact", "simplified"}
         (1.2), (2.3) or (4.5); see the module docstring.
     rtol : float
