@@ -40,6 +40,7 @@ from gyrodyn.bounds.validated.linear import (
 )
 from gyrodyn.constants.earth import EARTH, Earth
 from gyrodyn.errors import InputError
+from gyrodyn.models.two_rotor_gyrocompass import PAPER_POINT
 
 __all__ = [
     "PARAMETERS",
@@ -50,15 +51,7 @@ __all__ = [
 ]
 
 #: Box parameters (SI) and their defaults: Koshlyakov 1959, sect. 4.
-PARAMETERS = {
-    "latitude": math.radians(80.0),
-    "speed": 30 * 1852.0 / 3600.0,
-    "circulation-period": 240.0,
-    "initial-course": 0.0,
-    "Pl": 4550 * 9.80665e-5,
-    "s": 200 * 9.80665e-5,
-    "2B": 21e4 * 9.80665e-5,
-}
+PARAMETERS = dict(PAPER_POINT)
 
 
 def _earth_balls(earth: Earth) -> tuple[arb, arb, arb]:

@@ -52,7 +52,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from gyrodyn.constants.earth import EARTH, Earth
+from gyrodyn.constants.earth import EARTH, KNOT_M_S, Earth
 from gyrodyn.errors import ApproximationWarning, InputError, TuningWarning
 from gyrodyn.scenarios.kinematics import (
     absolute_speed_m_s,
@@ -65,6 +65,7 @@ from gyrodyn.stability.linear import biquadratic_expm, biquadratic_roots, biquad
 
 __all__ = [
     "DEVIATION_NAMES",
+    "PAPER_POINT",
     "FirstApproximation",
     "Form",
     "HighLatitudeCompass",
@@ -186,6 +187,21 @@ class TwoRotorGyrocompass:
         return TwoRotorGyrocompass(
             self.pendulous_moment_N_m, spring_stiffness_N_m, self.spin_momentum_N_m_s, self.earth
         )
+
+
+_PAPER = TwoRotorGyrocompass.koshlyakov1959()
+
+#: Koshlyakov 1959, sect. 4, in SI: the compass and its circulation to port started North,
+#: under the parameter names of charts and certificates (``gyrodyn chart``, ``certify``).
+PAPER_POINT: dict[str, float] = {
+    "latitude": math.radians(80.0),
+    "speed": 30 * KNOT_M_S,
+    "circulation-period": 240.0,
+    "initial-course": 0.0,
+    "Pl": float(_PAPER.pendulous_moment_N_m),
+    "s": float(_PAPER.spring_stiffness_N_m),
+    "2B": float(_PAPER.spin_momentum_N_m_s),
+}
 
 
 # --- coefficient matrices ----------------------------------------------------------------

@@ -402,8 +402,6 @@ def _kernel(A0, nz0, ent, a, b, T, mode, r_half, r_quarter, tol, order, max_step
                 kp[k, 0] = 1.0
                 for j in range(1, p + 1):
                     kp[k, j] = kp[k, j - 1] * kw / j
-            # symmetric modes integrate a half or a quarter period and reflect; they fall back
-            # to the full period where the reflection's roundoff (cond * eps) would exceed tol
             # symmetric modes integrate part of the period and reflect; they fall back to the
             # full period where the reflections' roundoff (amplification * eps) would exceed tol
             md = mode

@@ -21,10 +21,10 @@ from pathlib import Path
 
 import numpy as np
 
-from gyrodyn.constants.earth import EARTH, KNOT_M_S
+from gyrodyn.constants.earth import EARTH
 from gyrodyn.errors import GyrodynWarning, InputError
 from gyrodyn.models.two_rotor_gyrocompass import (
-    GRAM_FORCE_CM_N_M,
+    PAPER_POINT,
     TwoRotorGyrocompass,
     two_rotor_system,
 )
@@ -46,15 +46,7 @@ __all__ = [
 ]
 
 #: Fixed values (SI) for the parameters a chart does not vary: Koshlyakov 1959, sect. 4.
-DEFAULTS = {
-    "speed": 30 * KNOT_M_S,
-    "circulation-period": 240.0,
-    "latitude": np.radians(80.0),
-    "initial-course": 0.0,
-    "Pl": 4550 * GRAM_FORCE_CM_N_M,
-    "s": 200 * GRAM_FORCE_CM_N_M,
-    "2B": 21e4 * GRAM_FORCE_CM_N_M,
-}
+DEFAULTS = dict(PAPER_POINT)
 
 #: Per-point result arrays of a chunk and their dtypes.
 FIELDS = {
@@ -277,10 +269,9 @@ def run_chart(
     else:
         from distributed import as_completed
 
+        key = chart.key()  # a hash of every axis value: once, not per chunk
         futures = {
-            client.submit(
-                evaluate_chunk, chart, *chunks[k], pure=True, key=f"chunk-{chart.key()}-{k}"
-            ): k
+            client.submit(evaluate_chunk, chart, *chunks[k], pure=True, key=f"chunk-{key}-{k}"): k
             for k in todo
         }
         for fut in as_completed(futures):

@@ -9,7 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from gyrodyn.errors import InputError
-from gyrodyn.units import parse_quantity, registry
+from gyrodyn.units import KINDS, parse_quantity, registry
 
 __all__ = ["PARAMETERS", "Axis", "Parameter"]
 
@@ -98,11 +98,5 @@ class Axis:
 def display_values(p: Parameter, values_si: NDArray) -> NDArray:
     """SI values in the parameter's display unit (gram-force units for torques)."""
     ureg = registry()
-    si = {
-        "speed": "m/s",
-        "time": "s",
-        "angle": "rad",
-        "torque": "N*m",
-        "angular_momentum": "N*m*s",
-    }[p.kind]
+    si = KINDS[p.kind].si_unit
     return ureg.Quantity(np.asarray(values_si, dtype=float), si).to(p.display_unit).magnitude
