@@ -113,7 +113,7 @@ def voyage_from_options(
     lat = parse_quantity(latitude, "angle", "--latitude")
     v = parse_quantity(speed, "speed", "--speed")
     c = parse_quantity(course, "angle", "--course")
-    r = parse_quantity(turn_rate, "angular_rate", "--turn-rate")
+    r = parse_quantity(turn_rate, "turn_rate", "--turn-rate")
     names = {"latitude": "--latitude", "ship speed": "--speed"}
     try:
         maneuver = SteadyTurn(lat, v, c, r)

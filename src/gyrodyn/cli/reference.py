@@ -6,7 +6,6 @@ Every command's ``--help`` page, in command order, as one Markdown document:
 
 from __future__ import annotations
 
-import os
 from collections.abc import Iterator
 
 import typer
@@ -51,26 +50,19 @@ def cli_reference(app: typer.Typer, prog: str = "gyrodyn") -> str:
         "`--json`; bad input exits with code 2 and one line naming the parameter.",
         "",
     ]
-    saved = os.environ.get("COLUMNS")
-    try:
-        for path, cmd in command_paths(app):
-            res = runner.invoke(
-                app, [*path, "--help"], prog_name=prog, env=env, terminal_width=_WIDTH
-            )
-            if res.exit_code != 0:
-                raise RuntimeError(f"{prog} {' '.join(path)} --help failed: {res.output}")
-            title = " ".join((prog, *path))
-            summary = (cmd.help or "").strip().split("\n\n")[0].replace("\n", " ")
-            parts += [f"{'#' * min(2 + len(path), 4)} `{title}`", ""]
-            if summary:
-                parts += [summary, ""]
-            parts += [
-                "```text",
-                *(line.rstrip() for line in res.output.strip().splitlines()),
-                "```",
-                "",
-            ]
-    finally:
-        if saved is not None:
-            os.environ["COLUMNS"] = saved
+    for path, cmd in command_paths(app):
+        res = runner.invoke(app, [*path, "--help"], prog_name=prog, env=env, terminal_width=_WIDTH)
+        if res.exit_code != 0:
+            raise RuntimeError(f"{prog} {' '.join(path)} --help failed: {res.output}")
+        title = " ".join((prog, *path))
+        summary = (cmd.help or "").strip().split("\n\n")[0].replace("\n", " ")
+        parts += [f"{'#' * min(2 + len(path), 4)} `{title}`", ""]
+        if summary:
+            parts += [summary, ""]
+        parts += [
+            "```text",
+            *(line.rstrip() for line in res.output.strip().splitlines()),
+            "```",
+            "",
+        ]
     return "\n".join(parts)

@@ -75,7 +75,7 @@ def simulate_two_rotor_cmd(
     (swing-up), Omega^2 against the band nu^2 < Omega^2 < p^2; time histories and a plot."""
     import numpy as np
 
-    from gyrodyn.models.two_rotor_gyrocompass import simulate_two_rotor
+    from gyrodyn.models.two_rotor_gyrocompass import DEVIATION_NAMES, simulate_two_rotor
     from gyrodyn.units import parse_quantity
 
     try:
@@ -127,9 +127,7 @@ def simulate_two_rotor_cmd(
         "duration_s": run.duration_s,
         "max_amplification": run.max_amplification,
         "final_amplification": float(run.amplification[-1]),
-        "max_abs_deg": {
-            n: float(v) for n, v in zip(("alpha", "beta", "gamma", "delta"), peak_deg, strict=True)
-        },
+        "max_abs_deg": {n: float(v) for n, v in zip(DEVIATION_NAMES, peak_deg, strict=True)},
         "time_in_band_fraction": float(np.mean(in_band)),
         "warnings": warned,
         "files": files,

@@ -55,6 +55,7 @@ _EXPORTS = {
             "FirstApproximation",
             "Form",
             "HighLatitudeCompass",
+            "PAPER_POINT",
             "TwoRotorCoefficients",
             "TwoRotorGyrocompass",
             "TwoRotorStatus",

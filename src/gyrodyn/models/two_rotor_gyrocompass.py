@@ -945,7 +945,11 @@ class TwoRotorTrajectory:
             data[f"x{k + 1}"] = (("t",), self.state[:, k], {"units": "rad", "long_name": long})
         t = ("t",)
         data |= {
-            "speed": (t, self.speed_m_s, {"units": "m/s", "long_name": "ship speed"}),
+            "speed": (
+                t,
+                self.speed_m_s,
+                {"units": "m/s", "long_name": "speed of the suspension point over the ground"},
+            ),  # fmt: skip
             "course": (
                 t,
                 np.degrees(self.course_rad),
@@ -1242,7 +1246,10 @@ def simulate_two_rotor(
         state=state,
         angles_rad=state / coef.state_scaling(t_s),
         speed_m_s=np.hypot(v_n, v_e),
-        course_rad=np.mod(np.arctan2(v_e, v_n), 2 * math.pi),
+        # the ship's heading (the suspension point's velocity wobbles with rolling)
+        course_rad=np.mod(
+            np.broadcast_to(maneuver.course_and_rate(t_s)[0], t_s.shape), 2 * math.pi
+        ),
         latitude_rad=lat_out[:reached],
         absolute_speed_m_s=np.broadcast_to(coef.absolute_speed_m_s(t_s), t_s.shape).copy(),
         Omega_rad_s=np.broadcast_to(coef.darboux_rate_rad_s(t_s), t_s.shape).copy(),

@@ -642,6 +642,11 @@ class ShipOscillation(Maneuver):
                 f"shapes {shapes} do not broadcast",
                 "arrays that broadcast with the manoeuvre's batch",
             ) from None
+        # constant over the voyage: found once, not on every evaluation of the state
+        self._moving = self._active()
+        course0, _ = base.course_and_rate(0.0)
+        x_f0, _, _, x_s0, _, _ = self._offsets(0.0)
+        self._offset_n0 = x_f0 * np.cos(course0) - x_s0 * np.sin(course0)
 
     @property
     def _oscillations(self) -> tuple[Oscillation, ...]:
@@ -693,7 +698,7 @@ class ShipOscillation(Maneuver):
     def _state(self, t):
         t = np.asarray(t, dtype=float)
         v_n, v_e, a_n, a_e, north = self.base._state(t)
-        if not self._active():
+        if not self._moving:
             return v_n, v_e, a_n, a_e, north
         course, rate = self.base.course_and_rate(t)
         cos_c, sin_c = np.cos(course), np.sin(course)
@@ -704,9 +709,7 @@ class ShipOscillation(Maneuver):
         da_n = du_f * cos_c - du_s * sin_c - rate * dv_e
         da_e = du_f * sin_c + du_s * cos_c + rate * dv_n
         # northward offset of the point from the centre, relative to t = 0
-        course0, _ = self.base.course_and_rate(0.0)
-        x_f0, _, _, x_s0, _, _ = self._offsets(0.0)
-        offset_n = (x_f * cos_c - x_s * sin_c) - (x_f0 * np.cos(course0) - x_s0 * np.sin(course0))
+        offset_n = (x_f * cos_c - x_s * sin_c) - self._offset_n0
         return v_n + dv_n, v_e + dv_e, a_n + da_n, a_e + da_e, north + offset_n
 
     @property
@@ -723,7 +726,7 @@ class ShipOscillation(Maneuver):
 
         None as soon as one batch point has no period.
         """
-        active = self._active()
+        active = self._moving
         base = self.base.period_s
         if not active or base is None:
             return base
@@ -760,7 +763,7 @@ class ShipOscillation(Maneuver):
         and the velocity ``R(c(t)) (v + u(t))`` has ``1 + max n_k`` harmonics; on a straight
         course ``max n_k``. The largest over the batch.
         """
-        active = self._active()
+        active = self._moving
         if not active:
             return self.base.harmonics
         period = self.period_s
@@ -777,7 +780,7 @@ class ShipOscillation(Maneuver):
         """Sampled over one period, or the legs' duration (else 64 longest oscillation periods)
         when the history does not repeat, with at least 64 samples per shortest oscillation
         period; the base's own when no oscillation moves the point."""
-        active = self._active()
+        active = self._moving
         if not active:
             return self.base.speed_maxima(samples)
         shortest = float(min(np.min(np.asarray(o.period_s)) for o, _ in active))
