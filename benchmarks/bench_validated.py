@@ -24,25 +24,25 @@ from scipy.integrate import solve_ivp
 from gyrodyn.analysis.certify import (
     PARAMETERS,
     certify_two_rotor,
-    high_latitude_ball_system,
     two_rotor_ball_system,
 )
 from gyrodyn.analysis.gimbal_drift import analyze_gimbal_drift
 from gyrodyn.analysis.gimbal_validated import validated_gimbal_drift
-from gyrodyn.bounds.validated import BallTrigSystem, enclose_monodromy
+from gyrodyn.bounds.validated import enclose_monodromy
 from gyrodyn.models.gimbal_gyroscope import GimbalGyroscope
 from gyrodyn.models.two_rotor_gyrocompass import HighLatitudeCompass
-from gyrodyn.reproduce.koshlyakov1959 import PUBLISHED
+from gyrodyn.reproduce.koshlyakov1959 import PUBLISHED, paper_ball_system
 
 KN = 1852.0 / 3600.0
 
 
-def paper_system(prec: int) -> BallTrigSystem:
+def paper_system(prec: int):
+    old = ctx.prec
     ctx.prec = prec
-    return high_latitude_ball_system(
-        arb(80) * arb.pi() / 180, arb(7.292115e-5), arb(PUBLISHED["nu2"]),
-        arb(PUBLISHED["p2"]), arb(PUBLISHED["Omega0_sq"]), arb(240),
-    )  # fmt: skip
+    try:
+        return paper_ball_system()
+    finally:
+        ctx.prec = old
 
 
 def best(fn, repeat: int) -> tuple[float, object]:

@@ -20,7 +20,6 @@ from conftest import scipy_monodromy
 from gyrodyn.analysis.certify import (
     PARAMETERS,
     certify_two_rotor,
-    high_latitude_ball_system,
     two_rotor_ball_system,
 )
 from gyrodyn.bounds.validated import (
@@ -37,7 +36,7 @@ from gyrodyn.bounds.validated import (
 from gyrodyn.bounds.validated.decimals import decimal_interval
 from gyrodyn.cli.main import app
 from gyrodyn.models.two_rotor_gyrocompass import HighLatitudeCompass, symplectic_form_tuned
-from gyrodyn.reproduce.koshlyakov1959 import PUBLISHED
+from gyrodyn.reproduce.koshlyakov1959 import PUBLISHED, paper_ball_system
 
 KN = 1852.0 / 3600.0
 ZERO4 = arb_mat(4, 4)
@@ -61,10 +60,7 @@ def _paper_system(prec: int = 53) -> BallTrigSystem:
     old = ctx.prec
     ctx.prec = prec
     try:
-        return high_latitude_ball_system(
-            arb(80) * arb.pi() / 180, arb(7.292115e-5), arb(PUBLISHED["nu2"]),
-            arb(PUBLISHED["p2"]), arb(PUBLISHED["Omega0_sq"]), arb(240),
-        )  # fmt: skip
+        return paper_ball_system()
     finally:
         ctx.prec = old
 
@@ -104,7 +100,8 @@ def test_rotating_frame_system_has_its_closed_form_monodromy():
     so X(T) = exp(A0 T): a genuinely time-periodic A(t) (second harmonic) with an exact
     monodromy matrix."""
     w = 0.7
-    a, b, c, d = 0.1, 0.9, -0.6, -0.05
+    # dyadic: the combinations below are exact in binary, as the reference matrix is
+    a, b, c, d = 0.125, 0.875, -0.625, -0.0625
     # R A0 R^T for A0 = [[a, b], [c, d]] expands into constant, cos 2wt and sin 2wt parts
     tr, k1, k2, k3 = (a + d) / 2, (a - d) / 2, (b + c) / 2, (b - c) / 2
     A_const = [[tr, k3 - w], [-k3 + w, tr]]

@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from flint import arb, arb_mat, ctx
 
@@ -70,6 +70,13 @@ def _tuned(phi, u, nu2, p2, Omega):
     ]
 
 
+def _coupling(phi):
+    """G = dA/dOmega of (2.3)/(4.5) (``omega_coupling``): exact zeros, balls or series."""
+    zero = 0 * phi
+    return [[zero, zero, zero, phi.tan()], [zero, zero, 1 + zero, zero],
+            [zero, -1 + zero, zero, zero], [-1 / phi.tan(), zero, zero, zero]]  # fmt: skip
+
+
 def simplified_entries(p: Mapping[str, object], earth: Earth = EARTH) -> TrigEntries:
     """(4.5) on a circulation to port as :class:`TrigEntries` (balls or series parameters).
 
@@ -82,10 +89,8 @@ def simplified_entries(p: Mapping[str, object], earth: Earth = EARTH) -> TrigEnt
     w = 2 * arb.pi() / T
     nu2 = g / R
     p2 = p["Pl"] * p["s"] / (p["2B"] * p["2B"] * phi.sin() ** 2)
-    zero = 0 * phi
-    A0 = _tuned(phi, u, nu2, p2, zero)
-    G = [[zero, zero, zero, phi.tan()], [zero, zero, 1 + zero, zero],
-         [zero, -1 + zero, zero, zero], [-1 / phi.tan(), zero, zero, zero]]  # fmt: skip
+    A0 = _tuned(phi, u, nu2, p2, 0 * phi)
+    G = _coupling(phi)
     amp = v * w / (R * u * phi.cos())
     # Omega(t) = amp (sin c0 cos wt - cos c0 sin wt)
     C = [[x * amp * c0.sin() for x in row] for row in G]
@@ -104,7 +109,7 @@ def high_latitude_ball_system(
     w = 2 * arb.pi() / period
     mu = arb.pi() / 2 * Omega0_sq.sqrt() / w
     A0 = _tuned(latitude, earth_rate, nu2, p2, arb(0))
-    G = arb_mat(_tuned(latitude, earth_rate, nu2, p2, arb(1))) - arb_mat(A0)
+    G = arb_mat(_coupling(latitude))
     return BallTrigSystem(arb_mat(A0), (arb_mat(4, 4),), (G * (-mu * w),), w, "(4.5)")
 
 
@@ -149,10 +154,14 @@ def two_rotor_ball_system(
     raise InputError("--form", f"got {form!r}", "simplified or exact")
 
 
-def _centered_invariants(p: Mapping[str, arb], names: list[str], prec: int, earth: Earth):
+def _centered_invariants(p: Mapping[str, arb], prec: int, earth: Earth):
     """A1, A2 over the box by the mean-value form: their value at the box's midpoint plus the
-    enclosed gradient times the half-widths (much tighter than A1, A2 of M(box))."""
-    mid = {k: arb(x.mid()) for k, x in p.items()}
+    enclosed gradient times the half-widths (much tighter than A1, A2 of M(box)).
+
+    Every parameter with a width gets a gradient term: one left out would make it unsound.
+    """
+    names = [k for k, x in p.items() if x.rad() > 0]
+    mid = {k: arb(x.mid()) if k in names else x for k, x in p.items()}
     M_mid = enclose_monodromy(two_rotor_ball_system(mid, "simplified", earth), prec=prec).matrix
     A1, A2 = reciprocal_invariants_ball(M_mid)
     M, dM, _ = enclose_monodromy_sensitivity(
@@ -239,21 +248,27 @@ class TwoRotorCertificate:
         )
 
 
-def _check(form: str, prec: int, earth: Earth, enclosures: list[arb_mat]):
+def _check(form: str, prec: int, earth: Earth):
     def check(p: Mapping[str, arb]) -> Certificate:
         old = ctx.prec
         ctx.prec = prec
         try:
-            balls = {k: arb(v) for k, v in p.items()}  # at the working precision
-            wide = [k for k, b in balls.items() if b.rad() > 0]
-            if wide and form == "simplified":
-                A1, A2, M = _centered_invariants(balls, wide, prec, earth)
+            if form == "simplified" and any(b.rad() > 0 for b in p.values()):
+                A1, A2, M = _centered_invariants(p, prec, earth)
             else:
-                sys = two_rotor_ball_system(balls, form, earth)
-                M = enclose_monodromy(sys, prec=prec).matrix
+                try:
+                    M = enclose_monodromy(two_rotor_ball_system(p, form, earth), prec=prec)
+                except (ValueError, ZeroDivisionError):  # a ball of A's denominator holds 0
+                    raise InputError(
+                        "speed / latitude",
+                        "over a step the balls of sin^2(eps0) (2.2) or R u cos(phi) + v_E "
+                        "reach 0: the compass is too close to having no equilibrium",
+                        "a slower ship or a lower latitude",
+                        "The simplified form (4.5) has no such limit",
+                    ) from None
+                M = M.matrix
                 A1, A2 = reciprocal_invariants_ball(M)
-            enclosures.append(M)
-            return lyapunov_certificate(A1, A2)
+            return replace(lyapunov_certificate(A1, A2), monodromy=M)
         finally:
             ctx.prec = old
 
@@ -295,10 +310,9 @@ def certify_two_rotor(
         lo, hi = (value, value) if isinstance(value, int | float) else value
         full[k] = (float(lo), float(hi))
     _validate(full, form, earth)
-    enclosures: list[arb_mat] = []
-    result = prove_over_box(
-        _check(form, prec, earth, enclosures), full, max_depth=max_depth, max_pieces=max_pieces
-    )
+    result = prove_over_box(_check(form, prec, earth), full, max_depth=max_depth,
+                            max_pieces=max_pieces)  # fmt: skip
+    matrices = [c.monodromy for _, c in result.pieces]
     A1 = A2 = None
     for _, cert in result.pieces:
         A1 = cert.A1 if A1 is None else A1.union(cert.A1)
@@ -311,8 +325,8 @@ def certify_two_rotor(
         form,
         A1,
         A2,
-        enclosures[0],
-        max(max_width(M) for M in enclosures),
+        matrices[0],
+        max(max_width(M) for M in matrices),
         prec,
         len(result.pieces),
         time.perf_counter() - t0,

@@ -17,6 +17,7 @@ from gyrodyn.cli.common import (
     StiffnessOption,
     TwoBOption,
     fail,
+    parse_range,
 )
 from gyrodyn.errors import InputError
 
@@ -33,18 +34,6 @@ _KINDS = {
     "s": "torque",
     "2B": "angular_momentum",
 }
-
-
-def _range(text: str, kind: str, option: str) -> tuple[float, float]:
-    from gyrodyn.units import parse_quantity
-
-    parts = text.split(":")
-    if len(parts) != 2:
-        raise InputError(option, f"cannot read {text!r}", "LO:HI with units, e.g. 29kn:31kn")
-    lo, hi = (parse_quantity(p, kind, option) for p in parts)
-    if not lo <= hi:
-        raise InputError(option, f"{text!r} has LO > HI", "LO <= HI")
-    return lo, hi
 
 
 @certify_app.command("two-rotor")
@@ -98,7 +87,7 @@ def certify_two_rotor_cmd(
         }  # fmt: skip
         for k, text in ranges.items():
             if text is not None:
-                box[k] = _range(text, _KINDS[k], f"--{k}-range")
+                box[k] = parse_range(text, _KINDS[k], f"--{k}-range")
         is_box = any(isinstance(v, tuple) and v[0] < v[1] for v in box.values())
         p = prec
         while True:

@@ -23,6 +23,7 @@ __all__ = [
     "TwoBOption",
     "fail",
     "parse_compass",
+    "parse_range",
     "progress_bar",
     "voyage_from_options",
     "warn",
@@ -68,6 +69,21 @@ def warn(messages) -> None:
 def as_option(exc: InputError, option: str) -> InputError:
     """The same error under the name the user typed (a model names its own parameters)."""
     return InputError(option, exc.problem, exc.allowed, exc.hint)
+
+
+def parse_range(text: str, kind: str, option: str, *, strict: bool = False) -> tuple[float, float]:
+    """``"LO:HI"`` with units (``"29kn:31kn"``) -> (lo, hi) in SI; InputError if malformed or
+    reversed (or empty, with ``strict``)."""
+    from gyrodyn.units import parse_quantity
+
+    parts = text.split(":")
+    if len(parts) != 2:
+        raise InputError(option, f"cannot read {text!r}", "LO:HI with units, e.g. 29kn:31kn")
+    lo, hi = (parse_quantity(p.strip(), kind, option) for p in parts)
+    if not (lo < hi if strict else lo <= hi):
+        raise InputError(option, f"{text!r} is {'empty or ' if strict else ''}reversed",
+                         "LO < HI" if strict else "LO <= HI")  # fmt: skip
+    return lo, hi
 
 
 def parse_compass(Pl: str, s: str, two_B: str):

@@ -11,7 +11,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from gyrodyn.cli.common import fail
+from gyrodyn.cli.common import fail, parse_range
 from gyrodyn.errors import InputError
 
 drift_app = typer.Typer(help="Drift of gyroscopes (Kuzmina 1985).", no_args_is_help=True)
@@ -72,7 +72,11 @@ def drift_gimbal(
         bd0 = parse_quantity(beta_rate0, "angular_rate", "--beta-rate0")
         if beta0_range is not None and not validated:
             raise InputError("--beta0-range", "given without --validated", "add --validated")
-        box = None if beta0_range is None else _parse_range(beta0_range)
+        box = (
+            None
+            if beta0_range is None
+            else parse_range(beta0_range, "angle", "--beta0-range", strict=True)
+        )
         if validated and not 16 <= prec <= 4096:
             raise InputError("--prec", f"got {prec}", "16 to 4096 bits")
         if validated and not 1 <= max_pieces <= 100_000:
@@ -125,22 +129,6 @@ def drift_gimbal(
         table.add_row(k, v)
     Console().print(table)
     Console().print(out["explanation"], highlight=False)
-
-
-def _parse_range(text: str) -> tuple[float, float]:
-    """``"29deg:31deg"`` -> (lo, hi) in rad; InputError if malformed or reversed."""
-    from gyrodyn.units import parse_quantity
-
-    parts = text.split(":")
-    if len(parts) != 2:
-        raise InputError("--beta0-range", f"got {text!r}", "LO:HI, e.g. 29deg:31deg")
-    lo = parse_quantity(parts[0].strip(), "angle", "--beta0-range")
-    hi = parse_quantity(parts[1].strip(), "angle", "--beta0-range")
-    if not lo < hi:
-        raise InputError(
-            "--beta0-range", f"{text!r} is empty or reversed", "LO < HI, e.g. 29deg:31deg"
-        )
-    return lo, hi
 
 
 def _validated(gyro, b0, ad0, bd0, prec, box, max_pieces) -> dict:

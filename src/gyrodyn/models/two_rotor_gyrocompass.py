@@ -949,7 +949,7 @@ class TwoRotorTrajectory:
                 t,
                 self.speed_m_s,
                 {"units": "m/s", "long_name": "speed of the suspension point over the ground"},
-            ),  # fmt: skip
+            ),
             "course": (
                 t,
                 np.degrees(self.course_rad),

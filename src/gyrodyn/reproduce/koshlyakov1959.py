@@ -43,6 +43,7 @@ __all__ = [
     "compute_multipliers",
     "compute_stability_chart",
     "compute_swing_up",
+    "paper_ball_system",
     "reproduce_koshlyakov1959",
 ]
 
@@ -87,11 +88,29 @@ def _scipy_monodromy(A, period: float) -> np.ndarray:
     return sol.y[:, -1].reshape(4, 4)
 
 
-def _validated_checks(P: dict, A1: float, A2: float) -> list[Check]:
+def paper_ball_system(earth: Earth = EARTH):
+    """(4.5) with the printed p^2, Omega0^2, nu^2 of sect. 4 in ball arithmetic (the
+    ``BallTrigSystem`` of ``HighLatitudeCompass.from_paper``), at the current precision.
+
+    The printed decimals are read as decimals (``arb("0.15376e-5")``), so the balls contain
+    the numbers the paper prints, not their binary roundings.
+    """
+    from flint import arb
+
+    from gyrodyn.analysis.certify import high_latitude_ball_system
+
+    P = PUBLISHED
+    return high_latitude_ball_system(
+        arb(repr(P["latitude_deg"])) * arb.pi() / 180, arb(repr(earth.rate_rad_s)),
+        arb(repr(P["nu2"])), arb(repr(P["p2"])), arb(repr(P["Omega0_sq"])),
+        arb(repr(P["period_min"])) * 60,
+    )  # fmt: skip
+
+
+def _validated_checks(P: dict, A1: float, A2: float, earth: Earth) -> list[Check]:
     """(4.18) and (3.8) in ball arithmetic: a guaranteed enclosure of M, stability proved."""
     from flint import arb, ctx
 
-    from gyrodyn.analysis.certify import high_latitude_ball_system
     from gyrodyn.bounds.validated import (
         Verdict,
         enclose_monodromy,
@@ -103,11 +122,7 @@ def _validated_checks(P: dict, A1: float, A2: float) -> list[Check]:
     old = ctx.prec
     ctx.prec = 53
     try:
-        system = high_latitude_ball_system(
-            arb(P["latitude_deg"]) * arb.pi() / 180, arb(EARTH.rate_rad_s), arb(P["nu2"]),
-            arb(P["p2"]), arb(P["Omega0_sq"]), arb(P["period_min"]) * 60,
-        )  # fmt: skip
-        enc = enclose_monodromy(system, prec=53)
+        enc = enclose_monodromy(paper_ball_system(earth), prec=53)
         B1, B2 = reciprocal_invariants_ball(enc.matrix)
         cert = lyapunov_certificate(B1, B2)
     finally:
@@ -288,7 +303,7 @@ def reproduce_koshlyakov1959(earth: Earth = EARTH, rtol: float = 1e-10) -> dict:
             d_inv,
         )
     )
-    checks.extend(_validated_checks(P, A1, A2))
+    checks.extend(_validated_checks(P, A1, A2, earth))
     liou = float(sol.monodromy.liouville_residual)
     checks.append(
         Check(

@@ -63,6 +63,8 @@ class Certificate:
         Lyapunov's invariants (certificate (a)).
     multipliers : tuple of acb or None
         Eigenvalue enclosures (certificates (b), (c)).
+    monodromy : arb_mat or None
+        The enclosure the certificate was read from, where the caller keeps it.
     """
 
     verdict: Verdict
@@ -71,6 +73,7 @@ class Certificate:
     A1: arb | None = None
     A2: arb | None = None
     multipliers: tuple | None = None
+    monodromy: arb_mat | None = None
 
 
 def reciprocal_invariants_ball(M: arb_mat) -> tuple[arb, arb]:
@@ -102,7 +105,6 @@ def lyapunov_certificate(A1: arb, A2: arb) -> Certificate:
         (A2 < 6, "A2 < 6"),
         (disc > 0, "A1^2 > 4(A2 - 2)"),
         (4 * A1 * A1 < (A2 + 2) ** 2, "A1^2 < (A2 + 2)^2/4"),
-        (A2 + 2 > 0, "A2 + 2 > 0"),
     ]
     if all(ok for ok, _ in inside):
         return Certificate(
@@ -115,7 +117,7 @@ def lyapunov_certificate(A1: arb, A2: arb) -> Certificate:
     elif f_minus < 0:
         reason = "A2 + 2 - 2 A1 < 0: a real multiplier pair rho, 1/rho < 0 off the circle"
     elif disc > 0 and (A1 < -4 or A1 > 4):
-        reason = "|A1| > 4 with real sigma roots: both sigma beyond +-2, multipliers off the circle"
+        reason = "|A1| > 4 with real sigma roots: a sigma beyond +-2, multipliers off the circle"
     else:
         failed = [t for ok, t in inside if not ok]
         return Certificate(

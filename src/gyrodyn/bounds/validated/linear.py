@@ -182,7 +182,7 @@ def _balance(W: list[list[float]]) -> list[int]:
         for i in range(n):
             row = sum(W[i][j] * 2.0 ** (e[i] - e[j]) for j in range(n) if j != i)
             col = sum(W[j][i] * 2.0 ** (e[j] - e[i]) for j in range(n) if j != i)
-            if row > 0 and col > 0:
+            if row > 0 and col > 0 and math.isfinite(row) and math.isfinite(col):
                 shift = round(math.log2(col / row) / 2)
                 if shift:
                     e[i] += shift
@@ -248,18 +248,20 @@ class _AnalyticSeries:
         self.sys = sys
         self.n = sys.n
         self.e = [0] * sys.n
-        whole = self._raw(arb(0), 0, hull=True)[0]
-        self.e = _balance(_abs_upper(whole))
+        # the balancing is only a heuristic (any D is exact): magnitudes at a few times suffice,
+        # and points, unlike the whole period as one ball, stay inside A's domain
+        W = [[0.0] * sys.n for _ in range(sys.n)]
+        for k in range(8):
+            Wk = _abs_upper(self._raw(arb.pi() * k / 4, 0)[0])
+            W = [[a + b for a, b in zip(r, q, strict=True)] for r, q in zip(W, Wk, strict=True)]
+        self.e = _balance(W)
 
-    def _raw(self, s: arb, order: int, hull: bool = False) -> list[arb_mat]:
+    def _raw(self, s: arb, order: int) -> list[arb_mat]:
         old = ctx.cap
         ctx.cap = order + 1
         try:
             w = self.sys.omega
-            if hull:  # t over the whole period
-                t = arb_series([arb.pi() / w * (1 + arb(0, 1))])
-            else:
-                t = arb_series([s / w, 1 / w])  # t = (s + tau) / w, tau in s-units
+            t = arb_series([s / w, 1 / w])  # t = (s + tau) / w, tau in s-units
             A = self.sys.matrix_function(t)
             coeffs = [[_series_coeffs(A[i][j], order) for j in range(self.n)]
                       for i in range(self.n)]  # fmt: skip
@@ -287,12 +289,20 @@ def _series_coeffs(x, order: int) -> list[arb]:
     return (c + [arb(0)] * (order + 1))[: order + 1]
 
 
+def _inf_norm(M: arb_mat) -> arb:
+    """An upper bound (an exact ball) of ||M||_inf, the largest absolute row sum."""
+    rows = [sum((abs(x) for x in row), arb(0)).upper() for row in M.tolist()]
+    top = rows[0]
+    for r in rows[1:]:
+        top = top.max(r)
+    return top
+
+
 def _remainder(series, s: arb, hb: arb, N: int, eye: arb_mat) -> arb_mat:
     """Lagrange remainder of the order-N Taylor step [s, s + hb] (steps 2-3 of the module)."""
     n = eye.nrows()
     s_int = s + hb / 2 + arb(0, 1) * hb / 2  # the ball [s, s + h]
-    L = max(sum(float(abs(x).upper()) for x in row) for row in series.bound(s_int).tolist())
-    g = float(arb(math.expm1(L * float(hb.upper()))).upper()) * (1 + 1e-12)
+    g = (_inf_norm(series.bound(s_int)) * abs(hb).upper()).expm1().upper()  # all in balls
     apriori = arb_mat([[eye[i, j] + arb(0, g) for j in range(n)] for i in range(n)])
     Psi = _recursion(series.coefficients(s_int, N + 1), N + 1, eye)[N + 1]
     return Psi * apriori * hb ** (N + 1)
@@ -304,47 +314,24 @@ def enclose_monodromy(
     prec: int = 53,
     order: int | None = None,
     target_width: float | None = None,
-    max_prec: int | None = None,
 ) -> MonodromyEnclosure:
-    """Enclose the monodromy matrix; retry at doubled precision while ``target_width`` is
-    missed, up to ``max_prec`` bits (see :func:`_enclose_once` for the parameters).
+    """Enclose the monodromy matrix ``X(T)`` of ``X' = A(t) X``, ``X(0) = I``.
 
     Parameters
     ----------
     system : BallTrigSystem or BallAnalyticSystem
+        Build it at the working precision: the coefficient balls' own radii bound the width
+        that any precision reaches.
     prec : int
         Working precision (bits), 53 and up.
     order : int, optional
         Taylor order; default grows with the precision (about prec / 2.2).
     target_width : float, optional
-        Wanted largest entry diameter; also sets the per-step remainder target.
-    max_prec : int, optional
-        Highest precision tried (default ``prec``: no retry). The coefficient balls' own
-        radii bound the width that any precision reaches: build the system at the precision
-        wanted (``ctx.prec``) when the coefficients are computed, not exact.
+        Aim for steps whose remainder is about this wide (default: a few ulps at ``prec``).
 
     Returns
     -------
     MonodromyEnclosure
-        The first enclosure that meets ``target_width``, else the one at ``max_prec``.
-    """
-    p = int(prec)
-    top = int(max_prec) if max_prec is not None else p
-    while True:
-        enc = _enclose_once(system, prec=p, order=order, target_width=target_width)
-        if target_width is None or enc.width <= target_width or 2 * p > top:
-            return enc
-        p *= 2
-
-
-def _enclose_once(
-    system: BallTrigSystem | BallAnalyticSystem,
-    *,
-    prec: int = 53,
-    order: int | None = None,
-    target_width: float | None = None,
-) -> MonodromyEnclosure:
-    """One attempt of :func:`enclose_monodromy` at the fixed precision ``prec``.
 
     Raises
     ------
@@ -364,9 +351,9 @@ def _enclose_once(
         eye = arb_mat(n, n)
         for i in range(n):
             eye[i, i] = 1
-        # a global bound of ||B||: caps the step where Gronwall's bound would be loose
-        L = max(sum(float(abs(x).upper()) for x in row)
-                for row in series.bound(arb.pi() * (1 + arb(0, 1))).tolist())  # fmt: skip
+        # the size of B (sampled: only a heuristic) caps the step where Gronwall's bound would
+        # be loose; the rigorous bound is taken on each step
+        L = max(float(_inf_norm(series.bound(arb.pi() * k / 4))) for k in range(8))
         tol = target_width if target_width is not None else 2.0 ** (-prec) * 16
         two_pi = 2 * arb.pi()
         end = float(two_pi.mid())
