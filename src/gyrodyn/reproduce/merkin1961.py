@@ -375,14 +375,7 @@ def _sylvester_checks(qf) -> list[Check]:
 def _numeric_part(frame: Gyroframe) -> tuple[dict, list[Check]]:
     op = OPERATING_POINT
     lat = math.radians(op["latitude_deg"])
-    v_ship = op["speed_kn"] * KNOT_M_S
-    course = math.radians(op["course_deg"])
-    v, _, _, omega = (
-        float(x)
-        for x in gyroframe_trihedron(
-            lat, v_ship * math.cos(course), v_ship * math.sin(course), 0.0, 0.0, frame.earth
-        )
-    )
+    v, omega = _steady_motion(frame)
     nu = float(frame.nu_rad_s(v))
     eps0 = float(frame.eps0_rad(v))
     checks: list[Check] = []
@@ -421,15 +414,9 @@ def _numeric_part(frame: Gyroframe) -> tuple[dict, list[Check]]:
     periods = 10 * 2 * math.pi / nu
     drifts = {}
     for method in ("DOP853", "RK45"):
-        tr = simulate_gyroframe(
-            frame,
-            TrihedronMotion.steady(v, omega),
-            periods if method == "DOP853" else periods / 10,
-            offsets_rad=(0.01, 0.01, 0.01, 0.01),
-            rtol=1e-12,
-            atol=1e-15,
-            method=method,
-        )
+        # the DOP853 run is also the figure's (first_integral_dataset): one trajectory
+        tr = _undamped_run(frame, v, omega, periods if method == "DOP853" else periods / 10,
+                           method, 1e-12, 1e-15, 2001)  # fmt: skip
         W = tr.perturbation_energy_J
         drifts[method] = float(np.max(np.abs(W - W[0])) / abs(W[0]))
     checks.append(
@@ -629,13 +616,24 @@ def _frame_attrs(frame: Gyroframe, v_m_s: float) -> dict:
     }
 
 
+@cache
+def _undamped_run(frame, v_m_s, omega_rad_s, duration_s, method, rtol, atol, n_output):
+    """The frame from ``FIRST_INTEGRAL_OFFSETS_RAD`` on a steady motion: shared by the check
+    "first integral conserved" and its figure, so that both show the same trajectory."""
+    return simulate_gyroframe(
+        frame, TrihedronMotion.steady(v_m_s, omega_rad_s), duration_s,
+        offsets_rad=FIRST_INTEGRAL_OFFSETS_RAD, n_output=n_output, rtol=rtol, atol=atol,
+        method=method,
+    )  # fmt: skip
+
+
 def first_integral_dataset(
     frame: Gyroframe | None = None,
     *,
     periods: float = 10.0,
     n_output: int = 2001,
-    rtol: float = 1e-10,
-    atol: float = 1e-13,
+    rtol: float = 1e-12,
+    atol: float = 1e-15,
 ):
     """The first integral V (3.2) along an undamped trajectory on a steady motion (sect. 6).
 
@@ -674,14 +672,8 @@ def first_integral_dataset(
         )
     v_m_s, omega_rad_s = _steady_motion(frame)
     nu_rad_s = float(frame.nu_rad_s(v_m_s))
-    tr = simulate_gyroframe(
-        frame,
-        TrihedronMotion.steady(v_m_s, omega_rad_s),
-        periods * 2 * math.pi / nu_rad_s,
-        offsets_rad=FIRST_INTEGRAL_OFFSETS_RAD,
-        n_output=n_output,
-        rtol=rtol,
-        atol=atol,
+    tr = _undamped_run(
+        frame, v_m_s, omega_rad_s, periods * 2 * math.pi / nu_rad_s, "DOP853", rtol, atol, n_output
     )
     deg = np.degrees(tr.state[:, :3])
     W = tr.perturbation_energy_J
