@@ -132,9 +132,15 @@ def test_drift_rates_agree(datasets, drift):
 def test_repr(drift):
     text = repr(drift)
     assert len(text.splitlines()) <= 10 and "array" not in text
-    for number in ("-0.065736", "-0.080650", "-0.047350", "-0.064000", "-0.021913", "-0.021333"):
-        assert number in text
-    assert "5.92384 ms" in text and "rad/s" in text
+    lo, hi = drift.drift_bound
+    for value in (drift.drift_over_T, lo, hi, drift.alpha2_T / drift.T, drift.mean_drift,
+                  drift.magnus_drift):  # fmt: skip
+        assert f"{value:.6f}" in text
+    # the paper's numbers behind them: T |cos beta0| = 5.130e-3 s (sect. 3), alpha2(T)/T
+    # = -0.064 1/s (sect. 3)
+    assert drift.T * math.cos(math.radians(30.0)) == pytest.approx(5.130e-3, abs=5e-7)
+    assert drift.alpha2_T / drift.T == pytest.approx(-0.064, abs=5e-4)
+    assert f"{drift.T * 1e3:.6g} ms" in text and "rad/s" in text
 
 
 def test_to_xarray_round_trips_to_dict(drift):

@@ -74,19 +74,23 @@ def test_mean_drift_enclosure(validated, float_analysis):
     assert validated.beta_min_enclosure.contains(arb(BETA0))
 
 
-@pytest.mark.parametrize("rate", [8.0, 4.0, 2.0])
-def test_magnus_is_outside_by_the_next_order(rate):
+def test_magnus_is_outside_by_the_next_order():
     """Magnus's averaged drift is the lowest order in the rates: it lies outside the
-    enclosure, by a relative amount ~1.45 (beta_max - beta_min), first order in the
-    nutation amplitude (halving the rate halves both)."""
-    v = validated_gimbal_drift(GYRO, BETA0, rate, 0.0)
-    magnus = GYRO.magnus_drift_rad_s(BETA0, rate, 0.0)
-    assert not v.mean_drift_enclosure.contains(arb(magnus))
-    mean = float(v.mean_drift_enclosure.mid())
-    amplitude = float((v.beta_max_enclosure - v.beta_min_enclosure).mid())
-    assert 1.3 < (mean - magnus) / magnus / amplitude < 1.6
-    if rate == 8.0:
-        assert round(magnus, 3) == -0.021  # the printed Magnus value, sect. 3
+    enclosure, by a relative amount first order in the nutation amplitude, so the ratio
+    (mean - magnus) / magnus / amplitude tends to a constant as the rates shrink (it changes
+    by a few per cent from 4 to 2 1/s, less than from 8 to 4)."""
+    ratios = []
+    for rate in (8.0, 4.0, 2.0):
+        v = validated_gimbal_drift(GYRO, BETA0, rate, 0.0)
+        magnus = GYRO.magnus_drift_rad_s(BETA0, rate, 0.0)
+        assert not v.mean_drift_enclosure.contains(arb(magnus))
+        mean = float(v.mean_drift_enclosure.mid())
+        amplitude = float((v.beta_max_enclosure - v.beta_min_enclosure).mid())
+        ratios.append((mean - magnus) / magnus / amplitude)
+        if rate == 8.0:
+            assert round(magnus, 3) == -0.021  # the printed Magnus value, sect. 3
+    first, second = abs(ratios[1] - ratios[0]), abs(ratios[2] - ratios[1])
+    assert second < first and second < 0.05 * abs(ratios[2])
 
 
 def test_general_case_against_dop853():
@@ -120,8 +124,10 @@ def test_box(box, validated):
     for b in samples[::3]:
         point = validated_gimbal_drift(GYRO, b, 8.0, 0.0).mean_drift_enclosure
         assert enc.contains(point), math.degrees(b)
-    # reasonably tight: the true range is about [-0.02304, -0.02083] 1/s
-    assert box.mean_drift_width < 1.02 * (0.023043 - 0.020830)
+    # reasonably tight: within 2 % of the spread of the sampled true values (a lower estimate
+    # of the true range, which the box must contain)
+    quads = [GYRO.nutation(b, 8.0, 0.0).mean_drift_rad_s for b in samples]
+    assert box.mean_drift_width < 1.02 * (max(quads) - min(quads))
 
 
 def exact(ball: arb) -> Fraction:

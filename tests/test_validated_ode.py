@@ -7,7 +7,6 @@ check ``enclosure.contains(exact)`` is itself rigorous.
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -108,21 +107,17 @@ def test_harmonic_oscillator_random_points():
         assert contains_all(enc.x, exact(ref)), (c0, s0, t1, enc.x)
 
 
-def test_harmonic_oscillator_one_period_speed_and_width():
+def test_harmonic_oscillator_one_period_width():
+    """Widths only: times are measured in benchmarks/bench_validated.py, not in tests."""
     t1 = 2 * math.pi
-    enclose_flow(oscillator, [1.0, 0.0], 0.0, 1.0)  # warm-up
     rows = []
     for prec in (53, 128):
-        start = time.perf_counter()
         enc = enclose_flow(oscillator, [1.0, 0.0], 0.0, t1, prec=prec, order=20)
-        elapsed = time.perf_counter() - start
-        rows.append((prec, enc.max_width, elapsed, enc.steps))
+        rows.append((prec, enc.max_width, enc.steps))
         ref = exact(lambda: [arb(t1).cos(), -arb(t1).sin()])
         assert contains_all(enc.x, ref)
-    print("\nharmonic oscillator, one period, order 20: (bits, width, seconds, steps)", rows)
-    (_, w53, s53, _), (_, w128, _, _) = rows
+    (_, w53, _), (_, w128, _) = rows
     assert w53 < 1e-13
-    assert s53 < 0.5
     assert w128 < 1e-33
     assert w128 / w53 < 1e-15  # higher precision: a much narrower enclosure
 

@@ -469,8 +469,9 @@ def _qr_frame(M: np.ndarray, weights: np.ndarray) -> tuple[arb_mat, arb_mat]:
 def _intersect(a: arb, b: arb) -> arb:
     try:
         return a.intersection(b)
-    except (ValueError, ArithmeticError):  # disjoint: cannot happen for two true enclosures
-        return a if a.rad() < b.rad() else b
+    except (ValueError, ArithmeticError):
+        # two true enclosures of one value cannot be disjoint: this is a bug, never hide it
+        raise AssertionError(f"disjoint enclosures {a} and {b} of one quantity") from None
 
 
 # ---------------------------------------------------------------------------------------------
@@ -553,8 +554,10 @@ def enclose_flow(
         raise InputError("x0", "empty initial value", "a sequence of N >= 1 balls or numbers")
     if not (isinstance(order, int) and order >= 1):
         raise InputError("order", f"order = {order!r}", "an integer >= 1", "20 is a good default")
-    if not (isinstance(prec, int) and 16 <= prec <= max(prec, max_prec)):
-        raise InputError("prec", f"prec = {prec!r}", "an integer number of bits >= 16")
+    if not (isinstance(prec, int) and 16 <= prec <= max_prec):
+        raise InputError(
+            "prec", f"prec = {prec!r} (max_prec = {max_prec!r})", "16 <= prec <= max_prec bits"
+        )
     t0, t1 = float(t0), float(t1)
     if not (math.isfinite(t0) and math.isfinite(t1)):
         raise InputError("t0/t1", f"[{t0}, {t1}]", "finite times")
