@@ -77,7 +77,7 @@ return Array.from(document.querySelectorAll('figure')).map(f => {
 """
 
 
-def test_every_figure_loads_with_nonzero_size(report, browser, keep_artifact):
+def test_every_figure_loads_with_nonzero_size(browser, report, keep_artifact):
     """All figures of all three papers decode (naturalWidth > 0) and occupy space on the page;
     each paper's section has the figures its manifest lists; the screenshot is kept."""
     manifest = json.loads((report / "manifest.json").read_text())
@@ -110,7 +110,7 @@ def test_every_figure_loads_with_nonzero_size(report, browser, keep_artifact):
     keep_artifact(f"screenshot of the reproduction page: {path}")
 
 
-def test_data_links_resolve(report, browser):
+def test_data_links_resolve(browser, report):
     """Each figure's data links (NetCDF, CSV) point to files beside the page."""
     browser.get((report / "index.html").as_uri())
     hrefs = browser.execute_script(

@@ -11,7 +11,8 @@ from flint import arb
 from typer.testing import CliRunner
 
 from gyrodyn.analysis.gimbal_drift import analyze_gimbal_drift, true_nutation_period
-from gyrodyn.analysis.gimbal_validated import decimal_interval, validated_gimbal_drift
+from gyrodyn.analysis.gimbal_validated import validated_gimbal_drift
+from gyrodyn.bounds.validated.decimals import decimal_interval
 from gyrodyn.cli.main import app
 from gyrodyn.errors import InputError
 from gyrodyn.models.gimbal_gyroscope import GimbalGyroscope

@@ -627,3 +627,5 @@ def test_solution_past_overflow_keeps_invariants_multipliers_and_growth():
                abs(math.remainder(arg + T, 2 * math.pi))) < 1e-9  # fmt: skip
     assert float(sol.growth_rate) == pytest.approx(1.0, rel=1e-12)
     assert sol.verdicts().item() is ReciprocalVerdict.UNSTABLE_REAL_POSITIVE
+    # the stored M exp(-log_scale) is not symplectic: no residual is claimed for it
+    assert np.isnan(sol.reciprocity_residual) and np.isnan(sol.symplecticity_residual)

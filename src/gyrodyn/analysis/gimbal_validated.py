@@ -60,7 +60,6 @@ from gyrodyn.models.gimbal_gyroscope import GimbalGyroscope
 __all__ = [
     "MeanDriftPiece",
     "ValidatedGimbalDrift",
-    "decimal_interval",
     "validated_gimbal_drift",
 ]
 

@@ -228,9 +228,8 @@ def _rates_figure(labels, value, lower, upper, published, title):
     axes[0].set_title("all estimates", fontsize="small")
     # the right panel zooms on our own estimates (the published enclosure is 8 times wider)
     ours = [k for k in range(len(labels)) if not published[k]]
-    ends = np.concatenate(
-        [value, lower[ours][np.isfinite(lower[ours])], upper[ours][np.isfinite(upper[ours])]]
-    )
+    lo, hi = lower[ours], upper[ours]
+    ends = np.concatenate([value[ours], lo[np.isfinite(lo)], hi[np.isfinite(hi)]])
     pad = 0.08 * (ends.max() - ends.min() or 1.0)
     axes[1].set_xlim(ends.min() - pad, ends.max() + pad)
     axes[1].set_title("zoom on this reproduction's values", fontsize="small")

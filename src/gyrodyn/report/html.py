@@ -133,9 +133,7 @@ def _section(name: str, result: dict, figures: list) -> str:
     return "\n".join(parts)
 
 
-def reproduction_page(
-    results: dict[str, dict], figures: dict[str, list[tuple[str, str]]] | None = None
-) -> str:
+def reproduction_page(results: dict[str, dict], figures: dict[str, list] | None = None) -> str:
     """The HTML text of ``index.html``.
 
     Parameters

@@ -329,7 +329,7 @@ def solve_floquet(
     )
     if np.any(scale > 0):
         A1, A2, mult, log_rho, verdict = _rescaled(
-            M, scale, A1, A2, mult, log_rho, verdict, system.symplectic_form is not None
+            res, scale, A1, A2, mult, log_rho, verdict, system.symplectic_form is not None
         )
     period = np.broadcast_to(np.asarray(system.period_s, dtype=float), A1.shape)
     growth = np.maximum(log_rho[..., 0].real, 0.0) / period
@@ -338,12 +338,13 @@ def solve_floquet(
         symp = symplecticity_residual(M, system.symplectic_form)
     else:
         symp = np.full(A1.shape, np.nan)
-    return FloquetSolution(
-        system, res, mult, A1, A2, verdict, growth, reciprocity_residual(M), symp, log_rho
-    )
+    recip = reciprocity_residual(M)
+    if np.any(scale > 0):  # M exp(-s) is neither symplectic nor reciprocal: no check there
+        recip, symp = (np.where(scale > 0, np.nan, r) for r in (recip, symp))
+    return FloquetSolution(system, res, mult, A1, A2, verdict, growth, recip, symp, log_rho)
 
 
-def _rescaled(M, scale, A1, A2, mult, log_rho, verdict, symplectic: bool):
+def _rescaled(res, scale, A1, A2, mult, log_rho, verdict, symplectic: bool):
     """Points whose monodromy matrix is stored as ``M exp(-scale)`` (it would overflow).
 
     There ``A1 = -tr M`` and ``A2`` scale by ``e^s`` and ``e^(2s)`` (and may be +-inf), the
@@ -358,9 +359,7 @@ def _rescaled(M, scale, A1, A2, mult, log_rho, verdict, symplectic: bool):
     with np.errstate(over="ignore", invalid="ignore"):
         A1[big] = A1[big] * np.exp(s)
         A2[big] = A2[big] * np.exp(2 * s)
-    ev = np.linalg.eigvals(np.where(np.isfinite(M[big]), M[big], 0.0))
-    with np.errstate(divide="ignore"):
-        logs = np.log(np.abs(ev)) + 1j * np.angle(ev) + s[:, None]
+    logs = res.log_multipliers()[big]  # log eig of the stored matrix + log_scale
     logs = np.take_along_axis(logs, np.argsort(-logs.real, axis=-1), axis=-1)
     if symplectic:
         logs = np.stack([logs[:, 0], logs[:, 1], -logs[:, 1], -logs[:, 0]], axis=-1)
