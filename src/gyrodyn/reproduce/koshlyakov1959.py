@@ -743,7 +743,7 @@ def compute_swing_up(samples: int = 480, rtol: float = 1e-10):
     """
     import xarray as xr
 
-    from gyrodyn.stability.floquet import propagate
+    from gyrodyn.stability.solve import amplification_history
 
     P = PUBLISHED
     period_s = P["period_min"] * 60.0
@@ -751,11 +751,11 @@ def compute_swing_up(samples: int = 480, rtol: float = 1e-10):
         P["p2"], P["Omega0_sq"], P["nu2"], math.radians(P["latitude_deg"]), period_s
     )
     half_s = period_s / 2
-    prop = propagate(hl.matrix, half_s, fractions=np.arange(1, samples + 1) / samples, rtol=rtol)
-    X = np.concatenate([np.eye(4)[None], prop.matrices])  # X(0) = I
-    t_s = np.linspace(0.0, half_s, samples + 1)
     w = hl.energy_weights()
-    amp = np.linalg.norm(w[:, None] * X / w[None, :], ord=2, axis=(-2, -1))
+    _, amp, X = amplification_history(hl.system(), half_s, weights=w, samples=samples, rtol=rtol)
+    amp = np.concatenate([[1.0], amp])  # X(0) = I
+    X = np.concatenate([np.eye(4)[None], X])
+    t_s = np.linspace(0.0, half_s, samples + 1)
     x = X[:, :, 0]  # the first column: the motion from x(0) = e1
     m = float(hl.first_approximation().m)
     k_max = int(np.argmax(amp))

@@ -27,6 +27,7 @@ from gyrodyn.stability.lyapunov import (
 )
 from gyrodyn.stability.solve import (
     FloquetSolution,
+    amplification_history,
     floquet_monodromy,
     max_amplification,
     solve_floquet,
@@ -43,6 +44,7 @@ __all__ = [
     "Propagation",
     "ReciprocalVerdict",
     "TrigPolynomialSystem",
+    "amplification_history",
     "biquadratic_expm",
     "biquadratic_roots",
     "biquadratic_stable",

@@ -33,7 +33,13 @@ from gyrodyn.stability.lyapunov import (
 from gyrodyn.stability.taylor import TrigPolynomialSystem, monodromy_trig
 from gyrodyn.stability.verdict import floquet_verdict
 
-__all__ = ["FloquetSolution", "floquet_monodromy", "max_amplification", "solve_floquet"]
+__all__ = [
+    "FloquetSolution",
+    "amplification_history",
+    "floquet_monodromy",
+    "max_amplification",
+    "solve_floquet",
+]
 
 #: Harmonics of the first Fourier probe, and of the second, beyond which "auto" leaves the
 #: Taylor path for the Runge-Kutta engine (A(t) then is not smooth enough to be worth it).
@@ -377,15 +383,15 @@ def _rescaled(res, scale, A1, A2, mult, log_rho, verdict, symplectic: bool):
     return A1, A2, mult, log_rho, verdict
 
 
-def max_amplification(
+def amplification_history(
     system: LinearPeriodicSystem,
     t_end: float | NDArray,
     *,
     weights: NDArray | None = None,
     samples: int = 240,
     rtol: float = 1e-10,
-) -> tuple[NDArray, NDArray]:
-    """Largest amplification ``max_t ||W X(t) W^-1||_2`` over ``[0, t_end]``.
+) -> tuple[NDArray, NDArray, NDArray]:
+    """``||W X(t) W^-1||_2`` on ``samples`` equal steps of ``(0, t_end]``, and X itself.
 
     The worst case over all initial states of ``||x(t)||_W / ||x(0)||_W`` with
     ``||x||_W = ||W x||_2`` (Koshlyakov 1959, sect. 5: growth over a finite interval).
@@ -395,10 +401,38 @@ def max_amplification(
     system : LinearPeriodicSystem
     t_end : float or ndarray
         End of the interval (s), e.g. half a circulation ``pi / omega``.
-    weights : ndarray, shape (..., 4), optional
+    weights : ndarray, shape (..., n), optional
         Diagonal of W; identity if omitted.
     samples : int
-        Number of equally spaced output times at which the norm is evaluated.
+        Number of equally spaced output times after t = 0.
+
+    Returns
+    -------
+    fractions : ndarray, shape (samples,)
+        ``t / t_end`` of the outputs.
+    amplification : ndarray, shape (samples, ...)
+    X : ndarray, shape (samples, ..., n, n)
+        The fundamental matrix at those times (unweighted).
+    """
+    fractions = np.arange(1, samples + 1) / samples
+    X = propagate(system.matrix, t_end, fractions=fractions, rtol=rtol).matrices
+    WX = X
+    if weights is not None:
+        w = np.asarray(weights, dtype=float)
+        WX = w[..., :, None] * X / w[..., None, :]
+    return fractions, np.linalg.norm(WX, ord=2, axis=(-2, -1)), X
+
+
+def max_amplification(
+    system: LinearPeriodicSystem,
+    t_end: float | NDArray,
+    *,
+    weights: NDArray | None = None,
+    samples: int = 240,
+    rtol: float = 1e-10,
+) -> tuple[NDArray, NDArray]:
+    """Largest amplification ``max_t ||W X(t) W^-1||_2`` over ``[0, t_end]``
+    (:func:`amplification_history` at its maximum).
 
     Returns
     -------
@@ -406,13 +440,9 @@ def max_amplification(
     t_at_max : ndarray, shape (...)
         Time (s) at which it is reached.
     """
-    fractions = np.arange(1, samples + 1) / samples
-    prop = propagate(system.matrix, t_end, fractions=fractions, rtol=rtol)
-    X = prop.matrices
-    if weights is not None:
-        w = np.asarray(weights, dtype=float)
-        X = w[..., :, None] * X / w[..., None, :]
-    norms = np.linalg.norm(X, ord=2, axis=(-2, -1))  # (samples, ...)
+    fractions, norms, _ = amplification_history(
+        system, t_end, weights=weights, samples=samples, rtol=rtol
+    )
     k = np.argmax(norms, axis=0)
     amp = np.take_along_axis(norms, k[None], axis=0)[0]
     return np.maximum(amp, 1.0), fractions[k] * np.asarray(t_end, dtype=float)
