@@ -120,3 +120,26 @@ def test_data_links_resolve(browser, report):
     for href in hrefs:
         assert href.startswith("file://")
         assert Path(href[len("file://") :]).is_file(), href
+
+
+def test_every_figure_redraws_from_its_netcdf_file(report):
+    """The module's promise (gyrodyn.reproduce.figures): each figure, and its caption, can be
+    made again from the data file written beside the page alone."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import xarray as xr
+
+    from gyrodyn.reproduce import FIGURES
+
+    manifest = json.loads((report / "manifest.json").read_text())
+    for paper, figures in FIGURES.items():
+        files = {f["key"]: f["files"] for f in manifest["figures"][paper]}
+        for fig in figures:
+            nc = next(f for f in files[fig.key] if f.endswith(".nc"))
+            with xr.open_dataset(report / nc) as ds:
+                drawn, _ = fig.plot(ds.load())
+                assert fig.caption_for(ds)
+            assert drawn.axes, fig.key
+            plt.close(drawn)

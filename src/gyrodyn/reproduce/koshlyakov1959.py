@@ -670,8 +670,28 @@ def compute_multipliers(rtol: float = 1e-10):
         "compass": "Pl = 4550 gf cm, s = 200 gf cm, 2B = 21e4 gf cm s (sect. 4)",
         "manoeuvre": "circulations to port, started North (sect. 4)",
         "rtol": rtol,
+        # p^2 of (4.4) from the printed Pl, s, 2B against the printed p^2 (the discrepancy)
+        "p2_physical_per_s2": float(
+            TwoRotorGyrocompass.koshlyakov1959().p2(
+                math.sin(math.radians(PUBLISHED["latitude_deg"])) ** 2
+            )
+        ),
+        "p2_printed_per_s2": PUBLISHED["p2"],
     }
     return xr.Dataset(data_vars, coords=coords, attrs=attrs)
+
+
+def _multipliers_caption(ds) -> str:
+    excess = 100 * (ds.attrs["p2_physical_per_s2"] / ds.attrs["p2_printed_per_s2"] - 1)
+    return (
+        "Floquet multipliers of the two-rotor gyrocompass at the paper's point (80 deg, "
+        "30 kn, T = 4 min, sect. 4) by the simplified form (4.5) and the full equations "
+        "(1.2): all four on the unit circle, stable by (3.8). For contrast, a circulation "
+        "of 18 min at the same speed, inside an instability band: a complex quadruple "
+        f"off the circle. Computed from the printed Pl, s, 2B, whose p^2 is {excess:.1f} % "
+        "above the printed one (see the discrepancy note), so A1, A2 differ from (4.18) in "
+        "the second decimal."
+    )
 
 
 def compute_stability_chart(rtol: float = 1e-10):
@@ -826,13 +846,7 @@ def _chart_caption(ds) -> str:
 FIGURES: tuple = (
     Figure(
         "multipliers",
-        "Floquet multipliers of the two-rotor gyrocompass at the paper's point (80 deg, "
-        "30 kn, T = 4 min, sect. 4) by the simplified form (4.5) and the full equations "
-        "(1.2): all four on the unit circle, stable by (3.8). For contrast, a circulation "
-        "of 18 min at the same speed, inside an instability band: a complex quadruple "
-        "off the circle. Computed from the printed Pl, s, 2B, whose p^2 is 4.8 % above the "
-        "printed one (see the discrepancy note), so A1, A2 differ from (4.18) in the "
-        "second decimal.",
+        _multipliers_caption,
         compute_multipliers,
         plot_multiplier_cases,
     ),
