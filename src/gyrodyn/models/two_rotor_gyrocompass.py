@@ -674,25 +674,24 @@ def _coefficients(
         else:
             _speed_limits(compass, motion, tuned=True)
 
-            def V_of(t):
-                v_n, v_e = motion.velocity(t)
-                return absolute_speed_m_s(phi0, v_n, v_e, e)
-
-            def sin2_of(t):
-                return 1.0 - (V_of(t) / e.equatorial_speed_m_s) ** 2
-
-            def Omega_of(t):
-                v_n, v_e = motion.velocity(t)
-                a_n, a_e = motion.acceleration(t)
-                return darboux_rate_rad_s(phi0, v_n, v_e, a_n, a_e, e)
-
-            def A(t):
-                v_n, v_e = motion.velocity(t)
-                a_n, a_e = motion.acceleration(t)
+            def kin(t):  # V (1.1), sin^2(eps0) by (2.2), Omega (3.3): one state evaluation
+                v_n, v_e, a_n, a_e = motion.kinematics(t)
                 V = absolute_speed_m_s(phi0, v_n, v_e, e)
                 sin2 = 1.0 - (V / e.equatorial_speed_m_s) ** 2
-                Omega = darboux_rate_rad_s(phi0, v_n, v_e, a_n, a_e, e)
+                return V, sin2, darboux_rate_rad_s(phi0, v_n, v_e, a_n, a_e, e)
+
+            def A(t):
+                _, sin2, Omega = kin(t)
                 return tuned_matrix(phi0, e.rate_rad_s, nu2, compass.p2(sin2), Omega)
+
+            def V_of(t):
+                return kin(t)[0]
+
+            def sin2_of(t):
+                return kin(t)[1]
+
+            def Omega_of(t):
+                return kin(t)[2]
 
             name = "Koshlyakov 1959 (2.3) with (3.4)/(3.5)"
             harmonics = None
@@ -713,33 +712,25 @@ def _coefficients(
         )
         d_ratio = d[..., :, None] / d[..., None, :]
 
-        # A(t) evaluates the kinematics once per call; the functions beside it are for
-        # diagnostics along a whole time grid.
-        def lat_of(t):
-            return motion.latitude_rad(t) if track_latitude else phi0
-
-        def V_of(t):
-            v_n, v_e = motion.velocity(t)
-            return absolute_speed_m_s(lat_of(t), v_n, v_e, e)
-
-        def sin2_of(t):
-            return 1.0 - compass.cos_eps0(V_of(t)) ** 2
-
-        def Omega_of(t):
-            lat = lat_of(t)
-            v_n, v_e = motion.velocity(t)
-            a_n, a_e = motion.acceleration(t)
-            return darboux_rate_rad_s(lat, v_n, v_e, a_n, a_e, e)
-
-        def A(t):
-            lat = lat_of(t)
-            v_n, v_e = motion.velocity(t)
-            a_n, a_e = motion.acceleration(t)
+        def kin(t):  # V (1.1), sin^2(eps0), Omega (1.3): one state evaluation per call
+            lat = motion.latitude_rad(t) if track_latitude else phi0
+            v_n, v_e, a_n, a_e = motion.kinematics(t)
             V = absolute_speed_m_s(lat, v_n, v_e, e)
             sin2 = 1.0 - compass.cos_eps0(V) ** 2
-            return (
-                full_matrix(compass, sin2, darboux_rate_rad_s(lat, v_n, v_e, a_n, a_e, e)) * d_ratio
-            )
+            return V, sin2, darboux_rate_rad_s(lat, v_n, v_e, a_n, a_e, e)
+
+        def A(t):
+            _, sin2, Omega = kin(t)
+            return full_matrix(compass, sin2, Omega) * d_ratio
+
+        def V_of(t):
+            return kin(t)[0]
+
+        def sin2_of(t):
+            return kin(t)[1]
+
+        def Omega_of(t):
+            return kin(t)[2]
 
         name = "Koshlyakov 1959 (1.2), full"
         harmonics = None

@@ -131,6 +131,12 @@ class Maneuver(ABC):
     def _state(self, t: ArrayLike) -> tuple[NDArray, NDArray, NDArray, NDArray, NDArray]:
         """``(v_N, v_E, dv_N/dt, dv_E/dt, northward distance since t = 0)`` at ``t``."""
 
+    def kinematics(self, t: ArrayLike) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+        """``(v_north, v_east, dv_north/dt, dv_east/dt)`` at ``t`` from one evaluation of the
+        state (m/s, m/s^2): what equations that need both use."""
+        v_n, v_e, a_n, a_e, _ = self._state(t)
+        return v_n, v_e, a_n, a_e
+
     def velocity(self, t: ArrayLike) -> tuple[NDArray, NDArray]:
         """``(v_north, v_east)`` at time ``t`` (m/s)."""
         v_n, v_e, *_ = self._state(t)
