@@ -457,3 +457,15 @@ def test_example_rolling_70deg():
     assert float(v_e) == pytest.approx((15 * KN + u_s) * math.sin(45 * DEG), abs=1e-12)
     ship, _ = m.speed_maxima()
     assert float(ship) == pytest.approx(math.hypot(15 * KN, u_s), abs=1e-4)
+
+
+def test_lever_arm_without_oscillation_is_reported():
+    """A lever arm with nothing to act on is a mistake in the file, not silently ignored."""
+    text = (
+        '[start]\nlatitude = "70 deg"\nspeed = "15 kn"\ncourse = "45 deg"\n'
+        '[[legs]]\nkind = "straight"\nduration = "5 min"\n'
+        '[options]\nlever_arm = "3 m"\n'
+    )
+    with pytest.raises(ScenarioError) as err:
+        parse_scenario(text, "arm.toml")
+    assert any("options.lever_arm" in p and "[rolling]" in p for p in err.value.problems)

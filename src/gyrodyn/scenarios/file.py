@@ -705,6 +705,12 @@ def parse_scenario(text: str, source: str = "<string>", *, earth: Earth = EARTH)
             "the height of the suspension point above the centre of rotation, "
             "e.g. lever_arm = '3 m'",
         )
+    elif not given and isinstance(options, dict) and "lever_arm" in options:
+        problems.add(
+            "options.lever_arm",
+            "given, but the file has no [rolling] or [pitching] table for it to act on",
+            "a [rolling] and/or [pitching] table, or no lever_arm",
+        )
 
     if repeat and complete and state.course is not None and state.speed is not None:
         dcourse = math.remainder(state.course - course, _TWO_PI)
