@@ -33,10 +33,14 @@ test: $(STAMP) browser
 
 # regenerate the CLI reference and the README's chart after changing the CLI or the model
 docs: $(STAMP)
-	$(BIN)/gyrodyn reference --out docs/cli.md
+	$(BIN)/gyrodyn reference --out docs/cli.md --guide docs/guide
 	tmp=$$(mktemp -d) && $(BIN)/gyrodyn chart two-rotor --x speed=0kn:40kn:300 \
 	  --y circulation-period=1min:60min:300 --latitude 80deg --out $$tmp/chart.nc \
-	  --png docs/images/chart.png && rm -rf $$tmp
+	  --png docs/images/chart.png && \
+	$(BIN)/gyrodyn chart system --file examples/systems/mathieu.toml --x q=0:10:201 \
+	  --y a=-2:20:221 --out $$tmp/mathieu.nc --png docs/images/mathieu_chart.png && \
+	$(BIN)/gyrodyn chart gyroframe --out $$tmp/gyroframe.nc --png docs/images/gyroframe_chart.png && \
+	rm -rf $$tmp
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_monodromy.py

@@ -3,7 +3,7 @@
     python benchmarks/bench_chart.py [--points N] [--loop-points K] [--rk-points M]
                                      [--general-points G] [--rtol R] [--chunk C]
 
-The reference chart (issue 5): Koshlyakov's simplified circulation system (4.5) at 80 deg over
+The reference chart: Koshlyakov's simplified circulation system (4.5) at 80 deg over
 k = mu/mu0 in [0, 3] (mu0: 30 kn) and T in [60 s, 1200 s], uniformly random points. All paths
 run in this process on the same machine; each ratio is against the per-point
 ``scipy.integrate.solve_ivp`` loop (DOP853 at the same rtol, atol = rtol * 1e-3) on the same
@@ -39,12 +39,15 @@ from gyrodyn.models.two_rotor_gyrocompass import (
     TwoRotorGyrocompass,
     two_rotor_system,
 )
+from gyrodyn.models.two_rotor_gyrocompass.space import TWO_ROTOR
 from gyrodyn.scenarios.ship import Maneuver
 from gyrodyn.stability import monodromy
 from gyrodyn.stability.floquet import LinearPeriodicSystem
 from gyrodyn.stability.lyapunov import reciprocal_invariants
 from gyrodyn.stability.solve import floquet_monodromy
-from gyrodyn.sweep import Axis, TwoRotorChart, evaluate_chunk
+from gyrodyn.sweep import Axis, Chart, evaluate_chunk
+
+SPACE = TWO_ROTOR.space
 
 LATITUDE = math.radians(80.0)
 MU0 = 30 * KNOT_M_S / (EARTH.equatorial_speed_m_s * math.cos(LATITUDE))
@@ -150,9 +153,10 @@ def main() -> None:
     res_rk, t_rk = timed(lambda: monodromy(rk.matrix, rk.period_s, rtol=rtol))
 
     n_side = max(int(math.sqrt(min(args.points, 262_144))), 2)
-    chart = TwoRotorChart(
-        Axis.parse(f"speed=0kn:90kn:{n_side}"),
-        Axis.parse(f"circulation-period=60s:1200s:{n_side}"),
+    chart = Chart(
+        TWO_ROTOR,
+        Axis.parse(f"speed=0kn:90kn:{n_side}", SPACE),
+        Axis.parse(f"circulation-period=60s:1200s:{n_side}", SPACE),
         chunk_size=args.chunk,
     )
     evaluate_chunk(chart, 0, 8)

@@ -5,7 +5,7 @@
 Runs the chart over speed 0..40 kn x circulation period 1..20 min at 80 deg, N x N points
 for each N, each in a fresh process, writing NetCDF; prints the peak resident set size of
 each run (``getrusage`` of the child) and its ratio to the smallest. The chart's memory is
-bounded by the chunk size (issue 5: 10^7 points under 2 GiB), so the ratio stays near 1
+bounded by the chunk size (10^7 points must stay under 2 GiB), so the ratio stays near 1
 while the points grow 100-fold.
 """
 

@@ -8,7 +8,7 @@ nu^2 of sect. 4) it prints the monodromy enclosure's largest entry diameter and 
 and their ratio; the same for the exact form (2.3) of the physical compass; and the time of
 the stability proof over the box 29-31 kn x 3.9-4.1 min; and Kuzmina's drift over T
 (against the float analysis ``analyze_gimbal_drift``, which also computes the rigorous
-successive-approximation bound). Goals (issue 7): width <= 1e-12 in
+successive-approximation bound). Goals: width <= 1e-12 in
 <= 0.1 s at 53 bits, <= 1e-30 at 128 bits.
 """
 

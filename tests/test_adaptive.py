@@ -3,15 +3,19 @@
 import numpy as np
 import pytest
 
+from gyrodyn.models.two_rotor_gyrocompass.space import TWO_ROTOR
 from gyrodyn.stability.lyapunov import ReciprocalVerdict
-from gyrodyn.sweep import Axis, TwoRotorChart, run_adaptive, run_chart
+from gyrodyn.sweep import Axis, Chart, run_adaptive, run_chart
+
+SPACE = TWO_ROTOR.space
 
 
 @pytest.fixture(scope="module")
 def charts(tmp_path_factory):
-    chart = TwoRotorChart(
-        Axis.parse("speed=0kn:90kn:65"),
-        Axis.parse("circulation-period=8min:20min:65", "--y"),
+    chart = Chart(
+        TWO_ROTOR,
+        Axis.parse("speed=0kn:90kn:65", SPACE),
+        Axis.parse("circulation-period=8min:20min:65", SPACE, "--y"),
         chunk_size=5000,
     )
     dense = run_chart(chart, tmp_path_factory.mktemp("dense"))
@@ -36,8 +40,10 @@ def test_adaptive_reproduces_the_dense_verdicts_away_from_boundaries(charts):
 
 
 def test_adaptive_grid_must_fit_the_lattice():
-    chart = TwoRotorChart(
-        Axis.parse("speed=0kn:40kn:10"), Axis.parse("latitude=70deg:80deg:9", "--y")
+    chart = Chart(
+        TWO_ROTOR,
+        Axis.parse("speed=0kn:40kn:10", SPACE),
+        Axis.parse("latitude=70deg:80deg:9", SPACE, "--y"),
     )
     with pytest.raises(ValueError, match="2\\^levels"):
         run_adaptive(chart, levels=3)

@@ -2,7 +2,8 @@
 
 Layers, lowest first (a module may import its own layer and the layers below it):
 
-    constants, errors, units, plotting -> symbolic, stability, bounds -> scenarios -> models
+    constants, errors, units, parameters, plotting -> symbolic, stability, bounds -> scenarios
+    -> models
     -> analysis -> sweep -> reproduce -> report -> cli
 
 ``plotting`` draws from data (xarray datasets, arrays, duck-typed results) and imports nothing
@@ -28,7 +29,7 @@ import gyrodyn
 SRC = Path(__file__).resolve().parents[1] / "src" / "gyrodyn"
 
 LAYERS = (
-    ("_lazy", "constants", "errors", "units", "plotting"),
+    ("_lazy", "constants", "errors", "units", "parameters", "plotting", "fields"),
     ("symbolic", "stability", "bounds"),
     ("scenarios",),
     ("models",),
@@ -227,6 +228,42 @@ def test_no_public_name_is_defined_by_two_model_modules():
     assert clashes == []
 
 
+#: The two-rotor compass's package, lowest first: each of these imports only those before it.
+TWO_ROTOR_ORDER = (
+    "formulas",
+    "compass",
+    "equations",
+    "high_latitude",
+    "coefficients",
+    "space",
+    "simulation",
+)
+
+
+def test_two_rotor_submodules_import_downwards_only():
+    package = "gyrodyn.models.two_rotor_gyrocompass"
+    rank = {f"{package}.{name}": k for k, name in enumerate(TWO_ROTOR_ORDER)}
+    bad = [f"{i.module}:{i.line} -> {i.target}" for i in _all_imports()
+           if i.module in rank and i.target.startswith(package)
+           and rank.get(i.target, len(rank)) >= rank[i.module]]  # fmt: skip
+    assert bad == []
+
+
+#: The generic core: it knows parameter spaces and linear periodic systems, no instrument.
+GENERIC = ("gyrodyn.sweep", "gyrodyn.stability", "gyrodyn.bounds")
+INSTRUMENTS = ("gyrodyn.models", "gyrodyn.analysis", "gyrodyn.scenarios")
+
+
+def test_the_generic_core_imports_no_instrument():
+    """sweep, stability and bounds import no model, analysis or scenario, not even inside a
+    function: any periodic model plugs in through gyrodyn.stability.model.PeriodicModel."""
+    found = [i for i in _all_imports() if i.module.startswith(GENERIC)]
+    assert {i.module for i in found} >= {"gyrodyn.sweep.chart", "gyrodyn.stability.solve"}
+    bad = [f"{i.module}:{i.line} -> {i.target}" for i in found
+           if i.target.startswith(INSTRUMENTS)]  # fmt: skip
+    assert bad == []
+
+
 @pytest.mark.parametrize("package", ["gyrodyn", "gyrodyn.models"])
 def test_unknown_name_is_a_helpful_attribute_error(package):
     mod = importlib.import_module(package)
@@ -254,8 +291,13 @@ def test_plotting_imports_nothing_of_gyrodyn():
     assert bad == []
 
 
-def test_chart_colours_name_every_reciprocal_verdict():
+def test_chart_colours_name_every_verdict():
+    """plotting imports nothing of gyrodyn, so its colour table names the verdicts of both
+    enums by hand: every member of each has its colour, and nothing else does."""
     from gyrodyn.plotting.chart import VERDICT_COLOURS
     from gyrodyn.stability.lyapunov import ReciprocalVerdict
+    from gyrodyn.stability.verdict import FloquetVerdict
 
-    assert list(VERDICT_COLOURS)[1:] == [v.name for v in ReciprocalVerdict]
+    names = ["FAILED", *[v.name for v in ReciprocalVerdict]]
+    names += [v.name for v in FloquetVerdict if v.name not in names]
+    assert list(VERDICT_COLOURS) == names

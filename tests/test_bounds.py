@@ -11,6 +11,7 @@ from scipy.integrate import solve_ivp
 
 from gyrodyn.bounds.aposteriori import arb_lambdify, remainder_bound
 from gyrodyn.bounds.successive import CauchyProblem, successive_approximations
+from gyrodyn.errors import InputError
 from gyrodyn.models.gimbal_gyroscope import GimbalGyroscope
 
 GYRO = GimbalGyroscope.kuzmina1985()
@@ -35,11 +36,11 @@ LOGISTIC = CauchyProblem((x,), sp.Matrix([-x + x**2]), name="logistic")
 
 def test_cauchy_problem_refuses_bad_input():
     """Kuzmina 1985, eq. (1.1) needs f(0, t) = 0 and only numbers besides x and t."""
-    with pytest.raises(ValueError, match=r"f\(0, t\) must vanish"):
+    with pytest.raises(InputError, match=r"f\(0, t\) = \[1\]; allowed: f\(0, t\) = 0"):
         CauchyProblem((x,), sp.Matrix([-x + 1]))
-    with pytest.raises(ValueError, match=r"f\(0, t\) must vanish"):
+    with pytest.raises(InputError, match=r"allowed: f\(0, t\) = 0"):
         CauchyProblem((x, y), sp.Matrix([y, sp.cos(x)]))
-    with pytest.raises(ValueError, match=r"free symbols \['a'\]"):
+    with pytest.raises(InputError, match=r"free symbols \['a'\]"):
         CauchyProblem((x,), sp.Matrix([-sp.Symbol("a") * x]))
     # zero only after simplification is still zero
     CauchyProblem((x,), sp.Matrix([sp.sin(x) ** 2 + sp.cos(x) ** 2 - 1 - x]))

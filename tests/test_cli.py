@@ -100,7 +100,7 @@ def test_floquet_units_and_forms():
         (["--circulation-period", "-4min"], "period"),
         (["--circulation-period", "0s"], "period"),
         (["--Pl", "0 g cm"], "Pl"),
-        (["--s", "-200 g cm"], "--s: got -0.0196133 N m/rad"),
+        (["--s", "-200 g cm"], "--s: -200 gf*cm is outside its range; allowed: s > 0 gf*cm"),
         (["--2B", "-1 g cm s"], "2B"),
         (["--form", "weird"], "--form"),
     ],
@@ -134,7 +134,7 @@ def test_console_script_help_everywhere():
 
 
 def test_floquet_two_rotor_reports_distance_and_exponents():
-    """Issue 5's results: the signed distance of (A1, A2) to the boundary of (3.8), and the
+    """The boundary distance: the signed distance of (A1, A2) to the boundary of (3.8), and the
     Floquet exponents (neutral at the paper's stable point: real parts ~ 0)."""
     from gyrodyn.stability.lyapunov import boundary_distance
 

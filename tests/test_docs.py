@@ -47,6 +47,18 @@ def test_cli_reference_lists_every_command_and_option():
                     assert opt in text, f"docs/cli.md lacks {title} {opt}: run `make docs`"
 
 
+def test_guide_parameter_tables_are_generated_from_the_spaces():
+    """Each built-in model's guide page holds its parameter table as generated from its space
+    (``make docs`` rewrites it); no table of parameters is typed by hand."""
+    from gyrodyn.cli.reference import _block, guide_tables
+
+    pages = {p: p.read_text(encoding="utf-8") for p in (ROOT / "docs" / "guide").glob("*.md")}
+    for name, table in guide_tables().items():
+        found = [m.group(2) for text in pages.values() if (m := _block(name).search(text))]
+        assert found, f"no guide page holds the parameter table of {name!r}"
+        assert found == [table] * len(found), f"the table of {name!r} is stale: run `make docs`"
+
+
 def _modules() -> list[str]:
     src = ROOT / "src"
     names = []

@@ -268,7 +268,7 @@ def test_quadratic_form_is_merkins_6_5(v, omega):
     """Merkin 1961, eq. (6.5) (l/2)[m v^2/R alpha^2 + F beta^2 + (F - m v^2/R) gamma^2
     + m v^2/R tan^2(eps0) delta^2 - 2 m omega v alpha gamma + 2 m omega v tan(eps0) beta delta].
 
-    The OCR'd text prints the fifth term as beta gamma; expanding (6.4), it comes from
+    The paper prints the fifth term as beta gamma; expanding (6.4), it comes from
     -m l omega v sin(alpha) sin(gamma), an alpha gamma term. Rounding of the generated Hessian
     is ~1e-15 relative, so 1e-12."""
     q = FRAME.quadratic_form(v, omega)

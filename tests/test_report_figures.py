@@ -51,7 +51,7 @@ def test_figure_keys_are_file_names():
 
 
 def test_every_paper_has_figures_with_unique_keys():
-    """Each seed paper's page has figures (the issue asks for at least two per paper)."""
+    """Each paper's page has figures, at least two per paper."""
     assert set(FIGURES) == set(PAPERS)
     for paper, figures in FIGURES.items():
         keys = [f.key for f in figures]

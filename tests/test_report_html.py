@@ -75,7 +75,7 @@ def test_page_has_one_row_per_check_and_escapes_markup():
                 {"name": "m", "equation": "(4.13)", "published": 1.4e-3, "computed": 2e-3,
                  "ok": False, "rel_diff": 0.43, "tolerance": "rel 1e-5", "note": "a note"},
             ],
-            "misprints": {"(4.17)": "two lines merged by the OCR"},
+            "misprints": {"(4.17)": "two lines merged in the print"},
         }
     }  # fmt: skip
     text = reproduction_page(results)
@@ -86,7 +86,7 @@ def test_page_has_one_row_per_check_and_escapes_markup():
     assert page.rows[0][1] == "(4.16)" and page.rows[0][5] == "ok"
     assert page.rows[1][5] == "FAIL" and page.rows[1][4] == "4.3e-01"
     assert "1 of 2 published values reproduced" in text
-    assert "two lines merged by the OCR" in text and escape(STATEMENTS["koshlyakov1959"]) in text
+    assert "two lines merged in the print" in text and escape(STATEMENTS["koshlyakov1959"]) in text
     assert page.external == []
 
 

@@ -1,6 +1,6 @@
 """Merkin 1961 reproduced: every printed formula against the derivation; the stability claims.
 
-The printed formulas are typed in from the seed (after the OCR repairs the reproduction
+The printed formulas are typed in from the paper (after the repairs of the misprints the reproduction
 lists); the derivation is gyrodyn's Routh-function engine. Independent numeric checks below use
 only the printed formulas and NumPy.
 """
@@ -39,7 +39,7 @@ def test_every_check_passes_and_cites_an_equation(result):
 
 
 def test_json_contract(result):
-    """The keys issue #3 names, with the shapes it names."""
+    """The keys of the reproduction's contract, with their shapes."""
     for key in ("eps0", "N_eps0", "stability_margin", "nu", "first_integral_rel_drift"):
         assert isinstance(result[key], float) and math.isfinite(result[key])
     assert set(result["quadratic_form"]) == {
@@ -92,7 +92,7 @@ def test_operating_point_values_from_the_formulas(result):
 
 
 def _printed_V(x, v, omega, frame):
-    """Merkin 1961, eq. (6.4) as printed (stray OCR minus removed), in plain NumPy."""
+    """Merkin 1961, eq. (6.4) as printed (stray printed minus removed), in plain NumPy."""
     a, b, g, d = x
     H, m, l, R = frame.H_N_m_s, frame.mass_kg, frame.arm_m, frame.earth.radius_m
     F = frame.attraction_N

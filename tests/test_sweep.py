@@ -28,12 +28,16 @@ from gyrodyn.analysis.two_rotor import analyze_two_rotor
 from gyrodyn.constants.earth import EARTH
 from gyrodyn.errors import GyrodynWarning, InputError
 from gyrodyn.models.two_rotor_gyrocompass import TwoRotorGyrocompass
+from gyrodyn.models.two_rotor_gyrocompass.space import TWO_ROTOR
 from gyrodyn.plotting.chart import VERDICT_COLOURS, plot_stability_chart
 from gyrodyn.stability.floquet import MonodromyStatus
 from gyrodyn.stability.lyapunov import ReciprocalVerdict, lyapunov_region
-from gyrodyn.sweep import DEFAULTS, PARAMETERS, Axis, TwoRotorChart, evaluate_chunk, run_chart
+from gyrodyn.sweep import Axis, Chart, evaluate_chunk, run_chart
 from gyrodyn.sweep.chart import FIELDS
 
+SPACE = TWO_ROTOR.space
+DEFAULTS = SPACE.defaults()
+PARAMETERS = SPACE.names
 KNOT = 1852.0 / 3600.0  # m/s, by definition of the knot
 STABLE = ReciprocalVerdict.STABLE.code
 COMPLEX = ReciprocalVerdict.UNSTABLE_COMPLEX.code
@@ -45,20 +49,23 @@ COMPLEX = ReciprocalVerdict.UNSTABLE_COMPLEX.code
 CONSISTENCY = 100.0  # times chart.rtol, relative and absolute
 
 
-def _tongue_chart(chunk_size: int = 16) -> TwoRotorChart:
-    return TwoRotorChart(
-        Axis.parse("speed=0kn:90kn:12", "--x"),
-        Axis.parse("circulation-period=12min:20min:10", "--y"),
+def _tongue_chart(chunk_size: int = 16) -> Chart:
+    return Chart(
+        TWO_ROTOR,
+        Axis.parse("speed=0kn:90kn:12", SPACE, "--x"),
+        Axis.parse("circulation-period=12min:20min:10", SPACE, "--y"),
         chunk_size=chunk_size,
     )
 
 
-def _small_chart(**kw) -> TwoRotorChart:
+def _small_chart(**kw) -> Chart:
     """Koshlyakov's neighbourhood, 4 x 3 points: cheap (short periods)."""
     kw.setdefault("chunk_size", 5)
-    return TwoRotorChart(
-        Axis.parse(kw.pop("x", "speed=25kn:35kn:4"), "--x"),
-        Axis.parse(kw.pop("y", "circulation-period=3.5min:4.5min:3"), "--y"),
+    return Chart(
+        TWO_ROTOR,
+        Axis.parse(kw.pop("x", "speed=25kn:35kn:4"), SPACE, "--x"),
+        Axis.parse(kw.pop("y", "circulation-period=3.5min:4.5min:3"), SPACE, "--y"),
+        choices={"form": kw.pop("form")} if "form" in kw else {},
         **kw,
     )
 
@@ -67,7 +74,7 @@ def _compass() -> TwoRotorGyrocompass:
     return TwoRotorGyrocompass(DEFAULTS["Pl"], DEFAULTS["s"], DEFAULTS["2B"], EARTH)
 
 
-def _single(chart: TwoRotorChart, iy: int, ix: int):
+def _single(chart: Chart, iy: int, ix: int):
     """The single-point analysis (``gyrodyn floquet two-rotor``) at one grid point."""
     p = chart.point_parameters(iy * chart.shape[1] + ix, iy * chart.shape[1] + ix + 1)
     with warnings.catch_warnings():
@@ -77,7 +84,7 @@ def _single(chart: TwoRotorChart, iy: int, ix: int):
             float(p["latitude"][0]),
             float(p["speed"][0]),
             float(p["circulation-period"][0]),
-            form=chart.form,
+            form=chart.choices["form"],
             initial_course_rad=float(p["initial-course"][0]),
             rtol=chart.rtol,
         ).solution
@@ -106,10 +113,10 @@ def tongue(tmp_path_factory):
 
 # ---------------------------------------------------------------------------- Axis.parse
 def test_axis_parse_si_and_display_values():
-    a = Axis.parse("speed=0kn:40kn:5")
+    a = Axis.parse("speed=0kn:40kn:5", SPACE)
     np.testing.assert_allclose(a.display, [0, 10, 20, 30, 40], rtol=1e-14, atol=1e-13)
     np.testing.assert_allclose(a.values, np.array([0, 10, 20, 30, 40]) * KNOT, rtol=1e-14)
-    assert a.name == "speed" and a.parameter is PARAMETERS["speed"]
+    assert a.name == "speed" and a.parameter is SPACE["speed"]
     assert a.describe() == {
         "name": "speed",
         "unit": "kn",
@@ -118,20 +125,20 @@ def test_axis_parse_si_and_display_values():
         "count": 5,
     }
 
-    t = Axis.parse("circulation-period=240s:6min:3", "--y")  # any unit in, minutes shown
+    t = Axis.parse("circulation-period=240s:6min:3", SPACE, "--y")  # any unit in, minutes shown
     np.testing.assert_allclose(t.values, [240, 300, 360], rtol=1e-14)
     np.testing.assert_allclose(t.display, [4, 5, 6], rtol=1e-14)
 
-    lat = Axis.parse("latitude=10deg:80deg:3")
+    lat = Axis.parse("latitude=10deg:80deg:3", SPACE)
     np.testing.assert_allclose(lat.values, np.radians([10, 45, 80]), rtol=1e-14)
     np.testing.assert_allclose(lat.display, [10, 45, 80], rtol=1e-14)
 
     # gram-force torques (the paper's units): 1 gf cm = 9.80665e-5 N m
-    pl = Axis.parse("Pl=4000gf*cm:5000gf*cm:3")
+    pl = Axis.parse("Pl=4000gf*cm:5000gf*cm:3", SPACE)
     np.testing.assert_allclose(pl.values, np.array([4000, 4500, 5000]) * 9.80665e-5, rtol=1e-14)
     np.testing.assert_allclose(pl.display, [4000, 4500, 5000], rtol=1e-14)
 
-    spaced = Axis.parse(" speed = 0 kn : 40 kn : 5 ")
+    spaced = Axis.parse(" speed = 0 kn : 40 kn : 5 ", SPACE)
     np.testing.assert_array_equal(spaced.values, a.values)
 
 
@@ -155,45 +162,45 @@ def test_axis_parse_si_and_display_values():
 )
 def test_axis_parse_errors_name_the_option(spec, needle):
     with pytest.raises(InputError) as exc:
-        Axis.parse(spec, "--y")
+        Axis.parse(spec, SPACE, "--y")
     assert exc.value.parameter.startswith("--y")
     assert str(exc.value).startswith("--y")
     assert needle in str(exc.value)
 
 
-# ------------------------------------------------------------------- TwoRotorChart checks
+# --------------------------------------------------------------------------- Chart checks
 LAT90 = math.radians(90.0)
 
 
 @pytest.mark.parametrize(
     ("kwargs", "parameter"),
     [
-        ({"y": "speed=10kn:20kn:3"}, "--y"),
+        ({"y": "speed=10kn:20kn:3"}, "y"),
         ({"fixed": {"latitude": LAT90}}, "latitude"),
         ({"fixed": {"latitude": -LAT90}}, "latitude"),
         ({"fixed": {"latitude": LAT90}, "form": "full"}, "latitude"),
         ({"fixed": {"latitude": 0.0}}, "latitude"),
         ({"fixed": {"latitude": 0.0}, "form": "exact"}, "latitude"),
         ({"y": "latitude=0deg:80deg:3"}, "latitude"),
-        ({"y": "latitude=10deg:90deg:3", "form": "full"}, "latitude"),
+        ({"y": "latitude=10deg:90deg:3", "form": "full"}, "--y latitude stop"),
         ({"x": "latitude=-5deg:5deg:3"}, "latitude"),
         (
             {"y": "latitude=70deg:80deg:3", "fixed": {"circulation-period": 0.0}},
             "circulation-period",
         ),
-        ({"y": "circulation-period=0min:4min:3"}, "circulation-period"),
-        ({"y": "circulation-period=-1min:4min:3"}, "circulation-period"),
-        ({"x": "speed=-5kn:5kn:3"}, "speed"),
+        ({"y": "circulation-period=0min:4min:3"}, "--y circulation-period start"),
+        ({"y": "circulation-period=-1min:4min:3"}, "--y circulation-period start"),
+        ({"x": "speed=-5kn:5kn:3"}, "--x speed start"),
         ({"fixed": {"Pl": 0.0}}, "Pl"),
         ({"fixed": {"s": -1.0}}, "s"),
         ({"fixed": {"2B": 0.0}}, "2B"),
-        ({"fixed": {"depth": 1.0}}, "fixed"),
-        ({"form": "weird"}, "--form"),
-        ({"rtol": 0.0}, "--rtol"),
-        ({"rtol": -1e-10}, "--rtol"),
-        ({"rtol": 1e-2}, "--rtol"),
-        ({"chunk_size": 0}, "--chunk"),
-        ({"chunk_size": 1_000_001}, "--chunk"),
+        ({"fixed": {"depth": 1.0}}, "depth"),
+        ({"form": "weird"}, "form"),
+        ({"rtol": 0.0}, "rtol"),
+        ({"rtol": -1e-10}, "rtol"),
+        ({"rtol": 1e-2}, "rtol"),
+        ({"chunk_size": 0}, "chunk_size"),
+        ({"chunk_size": 1_000_001}, "chunk_size"),
     ],
 )
 def test_chart_validation(kwargs, parameter):
@@ -225,8 +232,11 @@ def test_chunks_cover_every_point_once(chunk_size):
 
 def test_point_parameters_row_major():
     fixed = {"latitude": math.radians(70.0), "Pl": 5000 * 9.80665e-5}
-    chart = TwoRotorChart(
-        Axis.parse("speed=0kn:40kn:5"), Axis.parse("s=100gf*cm:300gf*cm:3", "--y"), fixed
+    chart = Chart(
+        TWO_ROTOR,
+        Axis.parse("speed=0kn:40kn:5", SPACE),
+        Axis.parse("s=100gf*cm:300gf*cm:3", SPACE, "--y"),
+        fixed,
     )
     ny, nx = chart.shape
     assert (ny, nx) == (3, 5)
@@ -317,7 +327,10 @@ def test_full_form_chart_agrees_with_the_single_point_analysis(tmp_path):
     # the full equations (1.2) feel the sense of the turn (the simplified (4.5) do not), so this
     # also checks that the chart turns to port like the single-point analysis
     chart = _small_chart(
-        x="speed=10kn:40kn:4", y="circulation-period=10min:15min:3", form="full", chunk_size=5
+        x="speed=10kn:40kn:4",
+        y="circulation-period=10min:15min:3",
+        form="full",
+        chunk_size=5,
     )
     ds = run_chart(chart, tmp_path / "full")
     tol = CONSISTENCY * chart.rtol
@@ -535,9 +548,10 @@ def test_margins_and_multipliers_agree_with_the_verdicts(tongue):
 
 # ------------------------------------------------------------------- Koshlyakov's charts
 def test_koshlyakov_neighbourhood_is_stable(tmp_path):
-    chart = TwoRotorChart(
-        Axis.parse("speed=25kn:35kn:5"),
-        Axis.parse("circulation-period=3.5min:4.5min:5", "--y"),
+    chart = Chart(
+        TWO_ROTOR,
+        Axis.parse("speed=25kn:35kn:5", SPACE),
+        Axis.parse("circulation-period=3.5min:4.5min:5", SPACE, "--y"),
         chunk_size=8,
     )
     ds = run_chart(chart, tmp_path / "k")
@@ -577,9 +591,10 @@ def test_krein_tongue_at_long_periods(tongue):
 @pytest.fixture(scope="module")
 def many_verdicts(tmp_path_factory):
     """Speed 0-90 kn x period 12-28 min: stable, Krein tongue, and a rho = +1 region."""
-    chart = TwoRotorChart(
-        Axis.parse("speed=0kn:90kn:12"),
-        Axis.parse("circulation-period=12min:28min:10", "--y"),
+    chart = Chart(
+        TWO_ROTOR,
+        Axis.parse("speed=0kn:90kn:12", SPACE),
+        Axis.parse("circulation-period=12min:28min:10", SPACE, "--y"),
         chunk_size=40,
     )
     return run_chart(chart, tmp_path_factory.mktemp("many") / "parts")
@@ -656,9 +671,10 @@ def _streamed_peak(tmp_path, n: int) -> tuple[int, int]:
     its eager Dataset would have."""
     import tracemalloc
 
-    chart = TwoRotorChart(
-        Axis.parse(f"speed=0kn:40kn:{n}", "--x"),
-        Axis.parse(f"circulation-period=1min:20min:{n}", "--y"),
+    chart = Chart(
+        TWO_ROTOR,
+        Axis.parse(f"speed=0kn:40kn:{n}", SPACE, "--x"),
+        Axis.parse(f"circulation-period=1min:20min:{n}", SPACE, "--y"),
         chunk_size=16_384,
     )
     work = tmp_path / f"parts{n}"

@@ -287,18 +287,18 @@ def test_casing_consistency_check():
         eqs = derive(dataclasses.replace(base, gyros=(gyro,)))
         assert len(eqs.residuals) == 3
     for gyro in (Gyro(H, axis, z, e_dot), Gyro(H, axis), Gyro(H, axis, z, -2 * e_dot)):
-        with pytest.raises(ValueError, match="gyro 0: d\\(axis\\)/dt"):
+        with pytest.raises(ValueError, match="gyros\\[0\\]: d\\(axis\\)/dt"):
             derive(dataclasses.replace(base, gyros=(gyro,)))
     # the gyroframe's second gyro with the casing sign of the first
     frame = gyroframe_system("design")
     g1, g2 = frame.gyros
     wrong = dataclasses.replace(g2, casing_rate=-g2.casing_rate)
-    with pytest.raises(ValueError, match="gyro 1"):
+    with pytest.raises(ValueError, match="gyros\\[1\\]"):
         derive(dataclasses.replace(frame, gyros=(g1, wrong)))
 
 
 def test_system_contract_is_enforced():
-    with pytest.raises(ValueError, match="pair up"):
+    with pytest.raises(ValueError, match="one velocity per coordinate"):
         _pendulum(velocities=(a_dot,))
     with pytest.raises(ValueError, match="not among the coordinates"):
         _pendulum(rotation=RotationSequence((("x", a), ("y", c))))

@@ -181,6 +181,28 @@ def test_omega_coupling_is_derivative():
     np.testing.assert_allclose((A1 - A0) / 1e-3, omega_coupling(PHI), rtol=1e-9)
 
 
+def test_kinematics_formulas_are_those_of_the_scenarios_module_bit_for_bit():
+    """The model evaluates V (1.1) and Omega (1.3)/(3.3), (4.3) by the generic formulas it
+    shares with the certificates; ``gyrodyn.scenarios.kinematics`` publishes the same
+    quantities: both give the same floats, to the last bit, on batches of random points."""
+    from gyrodyn.models.two_rotor_gyrocompass import formulas as f
+    from gyrodyn.scenarios import kinematics as k
+
+    rng = np.random.default_rng(3)
+    phi = np.radians(rng.uniform(-85.0, 85.0, 1000))
+    v_n, v_e, a_n, a_e = rng.normal(0.0, [[10.0], [10.0], [0.3], [0.3]], (4, 1000))
+    u, R, xp = EARTH.rate_rad_s, EARTH.radius_m, f.NUMPY_MATH
+    pairs = [
+        (f.absolute_speed(phi, v_n, v_e, u, R, xp), k.absolute_speed_m_s(phi, v_n, v_e)),
+        (f.darboux_rate(phi, v_n, v_e, a_n, a_e, u, R, xp),
+         k.darboux_rate_rad_s(phi, v_n, v_e, a_n, a_e)),
+        (f.simplified_darboux_rate(phi, a_n, u, R, xp),
+         k.simplified_darboux_rate_rad_s(phi, a_n)),
+    ]  # fmt: skip
+    for ours, theirs in pairs:
+        assert np.array_equal(ours, theirs)
+
+
 def test_east_vs_north_start_same_invariants_all_forms():
     """A time shift of T/4 changes M by a similarity: A1, A2 unchanged (sect. 3 vs sect. 4)."""
     compass = TwoRotorGyrocompass.koshlyakov1959()

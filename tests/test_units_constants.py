@@ -48,7 +48,7 @@ def test_knot_constant_is_international_knot():
 
 @pytest.mark.parametrize("text", ["4550 g cm", "4550 gf*cm", "4550 g*cm", "4550gf*cm"])
 def test_torque_in_gram_force_centimetres(text):
-    # documented convention: "g" in a torque means gram-force (the seed papers' unit)
+    # documented convention: "g" in a torque means gram-force (the papers' unit)
     assert 4550 * GF_CM == pytest.approx(4550 * 9.80665e-5, rel=1e-15)
     assert parse_quantity(text, "torque", "Pl") == pytest.approx(4550 * 9.80665e-5, rel=REL)
 

@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 import pytest
-from flint import arb, arb_mat, ctx
+from flint import arb, arb_mat, arb_series, ctx
 from typer.testing import CliRunner
 
 from conftest import scipy_monodromy
@@ -191,6 +191,88 @@ def test_physical_compass_both_forms_contain_the_float_results():
         assert _contains_float(enc.matrix, M_float, 1e-10), form
 
 
+def _values(rows) -> arb_mat:
+    """The value (coefficient 0) of nested lists of arb or arb_series entries."""
+
+    def value(x):
+        c = x.coeffs() if isinstance(x, arb_series) else [arb(x)]
+        return c[0] if c else arb(0)
+
+    return arb_mat([[value(x) for x in row] for row in rows])
+
+
+def _contains_float_ulps(enc: arb_mat, M: np.ndarray, ulps: int = 4) -> bool:
+    """Every float entry, widened by a few of its ulps (its own rounding: NumPy's sin, cos,
+    tan are not correctly rounded), meets the ball."""
+    return all(
+        enc[i, j].overlaps(arb(float(M[i, j]), ulps * float(np.spacing(abs(M[i, j])))))
+        for i in range(M.shape[0])
+        for j in range(M.shape[1])
+    )
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_ball_and_float_coefficients_are_the_same_formulas(seed):
+    """certify's A(t) and the model's are one set of formulas
+    (``gyrodyn.models.two_rotor_gyrocompass.formulas``, balls vs NumPy): at random parameter
+    points and times the ball matrix of every form certify builds contains the float matrix of
+    the same form to a few ulps: (4.5) (balls, and series parameters as the sensitivities use
+    them), (2.3) with (3.4)/(3.5) (series in t), and (4.5) from its own parameters."""
+    import warnings
+
+    from gyrodyn.analysis.certify import high_latitude_ball_system, simplified_entries
+    from gyrodyn.errors import ApproximationWarning, TuningWarning
+    from gyrodyn.models.two_rotor_gyrocompass import TwoRotorGyrocompass, two_rotor_coefficients
+    from gyrodyn.scenarios import Maneuver
+
+    rng = np.random.default_rng(seed)
+    for _ in range(3):
+        point = {
+            "latitude": math.radians(rng.uniform(20.0, 85.0)),
+            "speed": rng.uniform(0.5, 20.0),
+            "circulation-period": rng.uniform(120.0, 1200.0),
+            "initial-course": rng.uniform(0.0, 2 * math.pi),
+            **{k: PARAMETERS[k] * rng.uniform(0.7, 1.3) for k in ("Pl", "s", "2B")},
+        }
+        balls = {k: arb(x) for k, x in point.items()}
+        compass = TwoRotorGyrocompass(point["Pl"], point["s"], point["2B"])
+        ship = Maneuver.circulation(point["latitude"], point["speed"],
+                                    point["circulation-period"], point["initial-course"])  # fmt: skip
+        times = rng.uniform(0.0, point["circulation-period"], 4)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", TuningWarning)
+            warnings.simplefilter("ignore", ApproximationWarning)
+            coefs = {f: two_rotor_coefficients(compass, ship, f) for f in ("simplified", "exact")}
+        simplified = two_rotor_ball_system(balls, "simplified")
+        exact = two_rotor_ball_system(balls, "exact")
+        # a parameter as the series p + eps (the sensitivities' automatic differentiation)
+        name = str(rng.choice(list(point)))
+        old_cap = ctx.cap
+        ctx.cap = 2
+        try:
+            series = simplified_entries({**balls, name: arb_series([balls[name], 1])})
+        finally:
+            ctx.cap = old_cap
+        w = series.omega.coeffs()[0] if isinstance(series.omega, arb_series) else series.omega
+        for t in times:
+            assert _contains_float_ulps(simplified.matrix(arb(t)), coefs["simplified"].matrix(t))
+            A = _values(exact.matrix_function(arb_series([arb(t), 1])))
+            assert _contains_float_ulps(A, coefs["exact"].matrix(t))
+            A = (_values(series.A0) + _values(series.cos[0]) * (w * t).cos()
+                 + _values(series.sin[0]) * (w * t).sin())  # fmt: skip
+            assert _contains_float_ulps(A, coefs["simplified"].matrix(t)), name
+        # (4.5) from its own parameters, as the paper prints them
+        nu2, p2, Om2 = (rng.uniform(1e-6, 3e-6), rng.uniform(1e-6, 1e-4), rng.uniform(1e-7, 1e-4))
+        hl = HighLatitudeCompass.from_paper(p2, Om2, nu2, point["latitude"],
+                                            point["circulation-period"])  # fmt: skip
+        hb = high_latitude_ball_system(
+            balls["latitude"], arb(hl.earth_rate_rad_s), arb(nu2), arb(p2), arb(Om2),
+            balls["circulation-period"],
+        )  # fmt: skip
+        for t in times:
+            assert _contains_float_ulps(hb.matrix(arb(t)), hl.matrix(t))
+
+
 def test_lyapunov_certificate_proves_disproves_and_abstains():
     """(3.8): a point well inside is proved, each kind of outside is disproved with its
     reason, and balls that straddle a boundary are undecided."""
@@ -277,7 +359,7 @@ def test_interval_strings_round_outward():
 
 def test_cli_certify_json_contract():
     """``gyrodyn certify two-rotor --json``: verdict, A1, A2 as [lo, hi] strings rounded
-    outward, monodromy_width, precision_bits, seconds (issue contract)."""
+    outward, monodromy_width, precision_bits, seconds (the JSON contract)."""
     res = CliRunner().invoke(app, ["certify", "two-rotor", "--latitude", "80deg", "--speed",
                                    "30kn", "--circulation-period", "4min", "--json"])  # fmt: skip
     assert res.exit_code == 0, res.output

@@ -19,7 +19,7 @@ from gyrodyn.bounds.validated.ode import (
     FlowEnclosure,
     enclose_flow,
 )
-from gyrodyn.errors import InputError
+from gyrodyn.errors import InputError, NumericalError
 
 RNG = np.random.default_rng(20240611)
 HI = 256  # bits for the reference values
@@ -277,7 +277,9 @@ def test_blow_up_raises_and_before_pole_encloses():
     with pytest.raises(EnclosureError, match="blow up") as info:
         enclose_flow(lambda t, x, p: [x[0] ** 2], [1.0], 0.0, 2.0)
     err = info.value
-    assert isinstance(err, InputError)
+    # a numerical failure, not bad input: the CLI exits with its own code (4), not 2
+    assert isinstance(err, NumericalError) and not isinstance(err, InputError)
+    assert err.exit_code == 4
     assert err.status is EnclosureStatus.BLOW_UP
     assert 0.99 < err.t_reached < 1.0
     assert "t = 0.99" in str(err) and "Reduce the interval" in str(err)

@@ -59,11 +59,16 @@ def test_chart_verdicts_agree(tmp_path):
     """On a chart of the two-rotor compass (4x4, Hamiltonian), the general verdict agrees with
     Lyapunov's reciprocal criterion (3.8) wherever that one is decided: STABLE <-> neutral,
     any UNSTABLE_* <-> UNSTABLE (two independent routes: invariants vs eigenvalues)."""
+    from gyrodyn.models.two_rotor_gyrocompass.space import TWO_ROTOR
     from gyrodyn.stability.lyapunov import ReciprocalVerdict as R
-    from gyrodyn.sweep import Axis, TwoRotorChart, run_chart
+    from gyrodyn.sweep import Axis, Chart, run_chart
 
-    chart = TwoRotorChart(
-        Axis.parse("speed=0kn:90kn:16"), Axis.parse("circulation-period=8min:28min:16", "--y")
+    SPACE = TWO_ROTOR.space
+
+    chart = Chart(
+        TWO_ROTOR,
+        Axis.parse("speed=0kn:90kn:16", SPACE),
+        Axis.parse("circulation-period=8min:28min:16", SPACE, "--y"),
     )
     ds = run_chart(chart, tmp_path / "parts")
     rec, gen = ds["verdict"].values, ds["general_verdict"].values

@@ -18,12 +18,18 @@ Stability (:mod:`gyrodyn.stability`)
     and verdict: a :class:`FloquetSolution`), :func:`floquet_monodromy`.
 Analyses (:mod:`gyrodyn.analysis`)
     :func:`analyze_two_rotor`, :func:`analyze_gimbal_drift`, :func:`turn_rate_limits`.
+Parameter spaces and periodic models (:mod:`gyrodyn.parameters`, :mod:`gyrodyn.stability.model`)
+    :class:`Parameter`, :class:`ParameterSpace`: each model's parameters declared once;
+    :class:`PeriodicModel`, the contract of every chartable model (:data:`TWO_ROTOR`,
+    :func:`load_system` for a user's own system in TOML), :func:`periodic_models`.
 Charts (:mod:`gyrodyn.sweep`)
-    :class:`TwoRotorChart` and :func:`run_chart`: stability charts over two parameter axes.
+    :class:`Chart`, :class:`Axis` and :func:`run_chart`: stability charts of any periodic
+    model over two of its parameters.
 
 Results print a short summary, and offer ``.to_xarray()`` (named, unit-annotated
 variables) and ``.plot()``. Bad input raises :class:`InputError`, naming the parameter and
-its allowed range.
+its allowed range; a numerical method that fails raises :class:`NumericalError`; both are
+:class:`GyrodynError`.
 
 Example
 -------
@@ -57,6 +63,7 @@ _SUBMODULES = (
     "constants",
     "errors",
     "models",
+    "parameters",
     "plotting",
     "report",
     "reproduce",
@@ -74,8 +81,14 @@ _EXPORTS = {
     "Earth": "gyrodyn.constants.earth",
     "KNOT_M_S": "gyrodyn.constants.earth",
     "ApproximationWarning": "gyrodyn.errors",
+    "GyrodynError": "gyrodyn.errors",
     "GyrodynWarning": "gyrodyn.errors",
     "InputError": "gyrodyn.errors",
+    "NumericalError": "gyrodyn.errors",
+    # parameter spaces
+    "Choice": "gyrodyn.parameters",
+    "Parameter": "gyrodyn.parameters",
+    "ParameterSpace": "gyrodyn.parameters",
     "TuningWarning": "gyrodyn.errors",
     # stability
     "FloquetSolution": "gyrodyn.stability.solve",
@@ -83,6 +96,7 @@ _EXPORTS = {
     "LinearPeriodicSystem": "gyrodyn.stability.floquet",
     "MonodromyResult": "gyrodyn.stability.floquet",
     "MonodromyStatus": "gyrodyn.stability.floquet",
+    "PeriodicModel": "gyrodyn.stability.model",
     "ReciprocalVerdict": "gyrodyn.stability.lyapunov",
     "floquet_monodromy": "gyrodyn.stability.solve",
     "max_amplification": "gyrodyn.stability.solve",
@@ -103,8 +117,11 @@ _EXPORTS = {
     "GyroframeTrajectory": "gyrodyn.models.gyroframe",
     "HighLatitudeCompass": "gyrodyn.models.two_rotor_gyrocompass",
     "TrihedronMotion": "gyrodyn.models.gyroframe",
+    "TWO_ROTOR": "gyrodyn.models.two_rotor_gyrocompass.space",
     "TwoRotorGyrocompass": "gyrodyn.models.two_rotor_gyrocompass",
     "TwoRotorTrajectory": "gyrodyn.models.two_rotor_gyrocompass",
+    "load_system": "gyrodyn.models.periodic_system",
+    "periodic_models": "gyrodyn.models.catalog",
     "simulate_gyroframe": "gyrodyn.models.gyroframe",
     "simulate_two_rotor": "gyrodyn.models.two_rotor_gyrocompass",
     "two_rotor_system": "gyrodyn.models.two_rotor_gyrocompass",
@@ -117,7 +134,8 @@ _EXPORTS = {
     "turn_rate_limits": "gyrodyn.analysis.gyroframe",
     # sweep
     "Axis": "gyrodyn.sweep.grid",
-    "TwoRotorChart": "gyrodyn.sweep.chart",
+    "Chart": "gyrodyn.sweep.chart",
+    "run_adaptive": "gyrodyn.sweep.adaptive",
     "run_chart": "gyrodyn.sweep.chart",
 }
 

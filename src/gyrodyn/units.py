@@ -4,7 +4,7 @@ Gyro-instrument literature of the 1950s writes torques in gram-force centimetres
 and angular momenta in "g cm s". Where a quantity is expected to be a torque or an angular
 momentum and the user's unit has the dimension of that quantity divided by an acceleration
 (i.e. "g" was meant as gram-force), the value is multiplied by standard gravity. This is the
-convention of the seed papers and it is stated in every error and docstring that uses it.
+convention of the papers and it is stated in every error and docstring that uses it.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import pint
 
 from gyrodyn.errors import InputError
 
-__all__ = ["KINDS", "parse_quantity", "registry"]
+__all__ = ["KINDS", "QuantityKind", "kind_of_unit", "parse_quantity", "registry"]
 
 
 @lru_cache(maxsize=1)
@@ -52,18 +52,55 @@ KINDS: dict[str, QuantityKind] = {
     "inertia": QuantityKind(
         "kilogram * meter ** 2", "6 gf*cm*s^2 or 5.884e-4 kg*m^2", gravitational=True
     ),
+    "dimensionless": QuantityKind("dimensionless", "1.2"),
 }
 
 
-def parse_quantity(text: str | float | int, kind: str, parameter: str) -> float:
+def kind_of_unit(unit: str) -> QuantityKind:
+    """The kind of quantity measured in ``unit`` (pint spelling; ``""`` or ``"1"``: a pure
+    number), for parameters that a user declares with their own unit."""
+    if unit.strip() in ("", "1", "dimensionless"):
+        return KINDS["dimensionless"]
+    ureg = registry()
+    try:
+        q = ureg.Quantity(1.0, unit)
+    except Exception as exc:  # pint raises several unrelated types for bad text
+        raise InputError("unit", f"cannot read {unit!r} as a unit ({exc})", "a pint unit") from None
+    si = q.to_base_units().units
+    needs_angle = "radian" in str(ureg.Quantity(1.0, unit).to_root_units().units)
+    return QuantityKind(str(si) if str(si) else "dimensionless", unit, needs_angle=needs_angle)
+
+
+def _parse_number(text: str | float | int, parameter: str) -> float:
+    """A pure number (a ratio, a coefficient): plain digits, or a dimensionless quantity."""
+    if isinstance(text, int | float):
+        return float(text)
+    raw = str(text).strip()
+    try:
+        return float(raw)
+    except ValueError:
+        pass
+    try:
+        q = registry().Quantity(raw)
+        if isinstance(q, pint.Quantity):
+            return float(q.to("dimensionless").magnitude)
+        return float(q)
+    except Exception:  # pint raises several unrelated types for bad text
+        raise InputError(
+            parameter, f"cannot read {raw!r} as a number", "a pure number, e.g. 1.2 or 3e-2"
+        ) from None
+
+
+def parse_quantity(text: str | float | int, kind: str | QuantityKind, parameter: str) -> float:
     """Parse a quantity given with its unit and return its value in SI units.
 
     Parameters
     ----------
     text : str
         The quantity as typed, e.g. ``"80deg"``, ``"30 kn"``, ``"4min"``, ``"4550 g cm"``.
-    kind : str
-        A key of :data:`KINDS`.
+    kind : str or QuantityKind
+        A key of :data:`KINDS`, or a kind of its own (:func:`kind_of_unit`). A
+        ``dimensionless`` kind takes plain numbers.
     parameter : str
         The parameter's name, for the error message.
 
@@ -77,8 +114,10 @@ def parse_quantity(text: str | float | int, kind: str, parameter: str) -> float:
     InputError
         If no unit is given, the text is not a quantity, or its dimension is wrong.
     """
-    spec = KINDS[kind]
+    spec = KINDS[kind] if isinstance(kind, str) else kind
     ureg = registry()
+    if spec.si_unit == "dimensionless":
+        return _parse_number(text, parameter)
     if isinstance(text, int | float):
         raise InputError(
             parameter,
@@ -95,7 +134,7 @@ def parse_quantity(text: str | float | int, kind: str, parameter: str) -> float:
             f"cannot read {raw!r} as a quantity ({exc})",
             f"a number with a unit, e.g. {spec.example}",
         ) from None
-    if not isinstance(q, pint.Quantity) or (q.dimensionless and kind != "angle"):
+    if not isinstance(q, pint.Quantity) or (q.dimensionless and spec.si_unit != "radian"):
         if isinstance(q, pint.Quantity) and not q.unitless:  # e.g. "20 deg" for a speed
             raise InputError(
                 parameter,
@@ -109,7 +148,7 @@ def parse_quantity(text: str | float | int, kind: str, parameter: str) -> float:
             f"a quantity in {spec.si_unit} or a compatible unit",
             f"Write it with its unit, e.g. {spec.example}",
         )
-    if kind == "angle" and q.unitless:
+    if spec.si_unit == "radian" and q.unitless:
         raise InputError(
             parameter,
             f"{raw!r} has no unit",

@@ -9,6 +9,10 @@ midpoint. The equations are Hamiltonian with the constant form of
 :func:`~gyrodyn.models.two_rotor_gyrocompass.symplectic_form_tuned` for every Omega(t) and
 p(t), so the characteristic equation is reciprocal and (3.8) decides.
 
+The equations are not transcribed here: A(t) is the formulas of
+:mod:`~gyrodyn.models.two_rotor_gyrocompass.formulas` (the entries of (2.3)/(4.5), sin^2(eps0),
+p^2, Omega) that the NumPy model evaluates too, called with balls and :data:`BALL_MATH`.
+
 Circulations to port: course ``c(t) = c0 - w t`` with ``w = 2 pi / T``, so
 ``v_N = v cos(c0 - w t)``, ``v_E = v sin(c0 - w t)`` and ``a_N = v w sin(c0 - w t)``.
 """
@@ -20,6 +24,7 @@ import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 
+import numpy as np
 from flint import arb, arb_mat, ctx
 
 from gyrodyn.bounds.validated.boxes import BoxResult, prove_over_box
@@ -41,6 +46,19 @@ from gyrodyn.bounds.validated.linear import (
 from gyrodyn.constants.earth import EARTH, Earth
 from gyrodyn.errors import InputError
 from gyrodyn.models.two_rotor_gyrocompass import PAPER_POINT
+from gyrodyn.models.two_rotor_gyrocompass.formulas import (
+    MathNamespace,
+    as_rows,
+    high_latitude_mu,
+    high_latitude_rate_amplitude,
+    high_latitude_sin2_eps0,
+    omega_coupling_entries,
+    p_squared,
+    simplified_darboux_rate,
+    tuned_entries,
+    tuned_kinematics,
+)
+from gyrodyn.models.two_rotor_gyrocompass.space import TWO_ROTOR, TWO_ROTOR_SPACE
 
 __all__ = [
     "PARAMETERS",
@@ -58,43 +76,51 @@ def _earth_balls(earth: Earth) -> tuple[arb, arb, arb]:
     return arb(earth.rate_rad_s), arb(earth.radius_m), arb(earth.gravity_m_s2)
 
 
-def _tuned(phi, u, nu2, p2, Omega):
-    """The matrix of (2.3)/(4.5) (``tuned_matrix``) for ball or series entries."""
-    c, s = phi.cos(), phi.sin()
-    z = 0 * Omega
-    return [
-        [z, nu2 / (u * c) + z, z, Omega * s / c],
-        [-u * c + z, z, Omega, z],
-        [z, -Omega, z, -p2 / nu2 * u * s + z],
-        [-Omega * c / s, z, nu2 / (u * s) + z, z],
-    ]
+#: The functions the formulas of :mod:`~gyrodyn.models.two_rotor_gyrocompass.formulas` call,
+#: on python-flint balls (``arb``) and Taylor series (``arb_series``): every operation is
+#: done in ball arithmetic, so a formula's value at every point of its balls lies in the
+#: result.
+BALL_MATH = MathNamespace(
+    sin=lambda x: x.sin(),
+    cos=lambda x: x.cos(),
+    tan=lambda x: x.tan(),
+    sqrt=lambda x: x.sqrt(),
+    hypot=lambda x, y: (x * x + y * y).sqrt(),
+    sq_hypot_ratio=lambda x, y, d: (x * x + y * y) / d**2,
+    pi=arb.pi,
+    name="flint balls",
+)
 
 
-def _coupling(phi):
-    """G = dA/dOmega of (2.3)/(4.5) (``omega_coupling``): exact zeros, balls or series."""
-    zero = 0 * phi
-    return [[zero, zero, zero, phi.tan()], [zero, zero, 1 + zero, zero],
-            [zero, -1 + zero, zero, zero], [-1 / phi.tan(), zero, zero, zero]]  # fmt: skip
+def _tuned(phi, u, nu2, p2, Omega) -> list[list]:
+    """A of (2.3)/(4.5) (:func:`.formulas.tuned_entries`), entries of the type of Omega."""
+    return as_rows(tuned_entries(phi, u, nu2, p2, Omega, BALL_MATH), 0 * Omega)
+
+
+def _coupling(phi) -> list[list]:
+    """G = dA/dOmega of (2.3)/(4.5) (:func:`.formulas.omega_coupling_entries`)."""
+    return as_rows(omega_coupling_entries(phi, BALL_MATH), 0 * phi)
 
 
 def simplified_entries(p: Mapping[str, object], earth: Earth = EARTH) -> TrigEntries:
     """(4.5) on a circulation to port as :class:`TrigEntries` (balls or series parameters).
 
     ``A(t) = A0 + G Omega(t)``, ``Omega(t) = a_N(t) / (R u cos phi)`` (4.3) with
-    ``a_N = v w sin(c0 - w t)``; ``G = dA/dOmega`` (``omega_coupling``); ``p^2 = Pl s /
-    (2B sin phi)^2`` by (4.4).
+    ``a_N = v w sin(c0 - w t) = v w sin(c0) cos(w t) - v w cos(c0) sin(w t)``;
+    ``G = dA/dOmega``; ``p^2 = Pl s / (2B sin phi)^2`` by (4.4).
     """
     u, R, g = _earth_balls(earth)
     phi, v, T, c0 = p["latitude"], p["speed"], p["circulation-period"], p["initial-course"]
     w = 2 * arb.pi() / T
     nu2 = g / R
-    p2 = p["Pl"] * p["s"] / (p["2B"] * p["2B"] * phi.sin() ** 2)
+    p2 = p_squared(p["Pl"], p["s"], p["2B"], high_latitude_sin2_eps0(phi, BALL_MATH))
     A0 = _tuned(phi, u, nu2, p2, 0 * phi)
     G = _coupling(phi)
-    amp = v * w / (R * u * phi.cos())
-    # Omega(t) = amp (sin c0 cos wt - cos c0 sin wt)
-    C = [[x * amp * c0.sin() for x in row] for row in G]
-    S = [[-x * amp * c0.cos() for x in row] for row in G]
+    # Omega(t) is linear in a_N(t): its cos(w t) and sin(w t) coefficients are (4.3) of a_N's
+    Omega_cos = simplified_darboux_rate(phi, v * w * c0.sin(), u, R, BALL_MATH)
+    Omega_sin = simplified_darboux_rate(phi, -v * w * c0.cos(), u, R, BALL_MATH)
+    C = [[x * Omega_cos for x in row] for row in G]
+    S = [[x * Omega_sin for x in row] for row in G]
     return TrigEntries(A0, [C], [S], w)
 
 
@@ -107,10 +133,11 @@ def high_latitude_ball_system(
     ``Omega(t) = -mu w sin(w t)`` with ``mu = (pi/2) Omega0 / w`` (4.8), ``w = 2 pi / T``.
     """
     w = 2 * arb.pi() / period
-    mu = arb.pi() / 2 * Omega0_sq.sqrt() / w
+    mu = high_latitude_mu(Omega0_sq, w, BALL_MATH)
     A0 = _tuned(latitude, earth_rate, nu2, p2, arb(0))
     G = arb_mat(_coupling(latitude))
-    return BallTrigSystem(arb_mat(A0), (arb_mat(4, 4),), (G * (-mu * w),), w, "(4.5)")
+    S = G * high_latitude_rate_amplitude(mu, w)
+    return BallTrigSystem(arb_mat(A0), (arb_mat(4, 4),), (S,), w, "(4.5)")
 
 
 def two_rotor_ball_system(
@@ -143,12 +170,8 @@ def two_rotor_ball_system(
             course = c0 - w * t
             v_n, v_e = v * course.cos(), v * course.sin()
             a_n, a_e = v * w * course.sin(), -v * w * course.cos()
-            east = R * u * phi.cos() + v_e
-            V2 = east * east + v_n * v_n
-            sin2 = 1 - V2 / (R * u) ** 2  # (2.2): cos(eps0) = V / (R u)
-            p2 = Pl * stiff / (B2 * B2 * sin2)
-            Omega = u * phi.sin() + v_e / R * phi.tan() + a_n / east - v_n * a_e / east**2
-            return _tuned(phi, u, nu2, p2, Omega)
+            sin2, Omega = tuned_kinematics(phi, v_n, v_e, a_n, a_e, u, R, BALL_MATH)
+            return _tuned(phi, u, nu2, p_squared(Pl, stiff, B2, sin2), Omega)
 
         return BallAnalyticSystem(A, 4, w, "Koshlyakov 1959 (2.3) with (3.4)/(3.5)")
     raise InputError("--form", f"got {form!r}", "simplified or exact")
@@ -301,9 +324,8 @@ def certify_two_rotor(
     TwoRotorCertificate
     """
     t0 = time.perf_counter()
-    unknown = set(box or {}) - set(PARAMETERS)
-    if unknown:
-        raise InputError("box", f"unknown parameters {sorted(unknown)}", ", ".join(PARAMETERS))
+    for name in box or {}:
+        TWO_ROTOR_SPACE[name]  # an unknown name raises, listing the known ones
     full = {}
     for k, default in PARAMETERS.items():
         value = (box or {}).get(k, default)
@@ -336,19 +358,19 @@ def certify_two_rotor(
 
 
 def _validate(box: dict, form: str, earth: Earth) -> None:
+    """The float commands' checks on the box's end points (the model's parameter space: a
+    proof is never given for an input that chart or floquet refuse), and certify's own."""
+    ends = {k: np.array(v, dtype=float) for k, v in box.items()}
+    TWO_ROTOR_SPACE.validate(ends)
+    TWO_ROTOR.check(ends, form=form)
     (lat_lo, lat_hi) = box["latitude"]
-    if not (0 < lat_lo <= lat_hi < math.pi / 2):
+    if not (0 < lat_lo <= lat_hi):
         raise InputError(
             "latitude",
             f"range {math.degrees(lat_lo):.6g}..{math.degrees(lat_hi):.6g} deg",
-            "0 < latitude < 90 deg",
-            "(2.1) divides by sin and cos of the latitude",
+            "0 deg < latitude < 90 deg (northern latitudes)",
+            "The certificates are written for circulations in the northern hemisphere",
         )
-    for k in ("circulation-period", "Pl", "s", "2B"):
-        if not box[k][0] > 0:
-            raise InputError(k, f"lower end {box[k][0]:.6g}", f"{k} > 0")
-    if box["speed"][0] < 0:
-        raise InputError("speed", f"lower end {box['speed'][0]:.6g} m/s", "speed >= 0")
     v_max = box["speed"][1]
     east_max = earth.equatorial_speed_m_s * math.cos(lat_lo) + v_max
     if form == "exact" and east_max >= earth.equatorial_speed_m_s:

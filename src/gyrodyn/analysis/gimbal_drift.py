@@ -30,6 +30,7 @@ from scipy.integrate import solve_ivp
 from gyrodyn.bounds.aposteriori import AposterioriBound, remainder_bound
 from gyrodyn.bounds.successive import successive_approximations
 from gyrodyn.bounds.theorem import TheoremConstants, theorem_constants
+from gyrodyn.fields import Quantity, repr_lines, to_dataset
 from gyrodyn.models.gimbal_gyroscope import GimbalGyroscope
 
 __all__ = ["GimbalDrift", "analyze_gimbal_drift", "true_nutation_period"]
@@ -194,18 +195,23 @@ class GimbalDrift:
             f"[{bound[0]:.6f}, {bound[1]:.6f}] rad/s" if bound is not None
             else f"none ({self.bound.reason})"
         )  # fmt: skip
+        d = self.to_dict()
+
+        def line(name: str) -> str:
+            return repr_lines(d, [_REPR[name]], width=34, sep=" = ")[0]
+
         return "\n".join(
             [
                 f"GimbalDrift(beta0 = {math.degrees(self.beta0_rad):.6g} deg, alpha'0 = "
                 f"{self.alpha_rate0:.6g} rad/s, beta'0 = {self.beta_rate0:.6g} rad/s)",
                 f"  T = {self.T * 1e3:.6g} ms (linear nutation period), t* = "
                 f"{self.time_scale_s * 1e3:.6g} ms, eps = {self.eps:.4g}",
-                f"  exact drift (alpha(T) - alpha0)/T  = {self.drift_over_T:.6f} rad/s",
+                line("drift_over_T"),
                 f"  rigorous enclosure (2.8)           = {enclosure}",
-                f"  second approximation alpha2(T)/T   = {self.alpha2_T / self.T:.6f} rad/s",
+                line("second_approximation_drift"),
                 f"  mean drift over true period        = {self.mean_drift:.6f} rad/s "
                 f"(period {self.true_period * 1e3:.6g} ms)",
-                f"  Magnus mean drift                  = {self.magnus_drift:.6f} rad/s",
+                line("magnus_drift"),
             ]
         )
 
@@ -220,87 +226,10 @@ class GimbalDrift:
             bound is NaN), each with ``units`` and ``long_name``. Rates in rad/s (the paper's
             1/s), angles in rad, times in s; ``bound_terms`` in the scaled variables of (2.2).
         """
-        import xarray as xr
-
         d = self.to_dict()
-        bt, cc = d["bound_terms"], d["cross_checks"]
-        nan = math.nan
-        db = d["drift_bound"] or [nan, nan]
-
-        def num(x):
-            return nan if x is None else float(x)
-
-        rows = {
-            "beta0_deg": (d["beta0_deg"], "deg", "initial inner-ring angle beta0"),
-            "alpha_rate0": (d["alpha_rate0"], "rad/s", "initial outer-ring rate alpha'0"),
-            "beta_rate0": (d["beta_rate0"], "rad/s", "initial inner-ring rate beta'0"),
-            "T": (d["T"], "s", "period T of the first approximation"),
-            "time_scale_s": (d["time_scale_s"], "s", "time scale t* of (2.2)"),
-            "eps": (self.eps, "1", "small parameter eps = max |x0| of (2.2)"),
-            "drift_over_T": (d["drift_over_T"], "rad/s", "exact (alpha(T) - alpha0)/T, (2.1)"),
-            "drift_bound_lower": (db[0], "rad/s", "rigorous lower bound of the drift, (2.8)"),
-            "drift_bound_upper": (db[1], "rad/s", "rigorous upper bound of the drift, (2.8)"),
-            "drift_bound_applies": (
-                int(d["drift_bound_applies"]),
-                "1",
-                "1 if conditions (2.7) hold, else 0",
-            ),
-            "alpha1_T": (d["alpha1_T"], "rad", "first approximation alpha^(1)(T), (1.3)"),
-            "alpha2_T": (d["alpha2_T"], "rad", "second-order term alpha^(2)(T), (1.3)"),
-            "alpha2_T_enclosure_lower": (
-                d["alpha2_T_enclosure"][0],
-                "rad",
-                "rigorous lower bound of alpha^(2)(T)",
-            ),
-            "alpha2_T_enclosure_upper": (
-                d["alpha2_T_enclosure"][1],
-                "rad",
-                "rigorous upper bound of alpha^(2)(T)",
-            ),
-            "alpha3_T": (d["alpha3_T"], "rad", "third-order term alpha^(3)(T), (1.3)"),
-            "second_approximation_drift": (
-                d["second_approximation_drift"],
-                "rad/s",
-                "alpha^(2)(T)/T",
-            ),
-            "mean_drift": (d["mean_drift"], "rad/s", "mean drift over the true nutation period"),
-            "true_period": (d["true_period"], "s", "true (nonlinear) nutation period"),
-            "magnus_drift": (d["magnus_drift"], "rad/s", "Magnus mean drift (averaging)"),
-            "bound_a": (num(bt["a"]), "1/rad", "a of v <= c + b v + a v^2, (2.6)"),
-            "bound_b": (num(bt["b"]), "1", "b of v <= c + b v + a v^2, (2.6)"),
-            "bound_c": (num(bt["c"]), "rad", "c of v <= c + b v + a v^2, (2.6)"),
-            "bound_a1": (num(bt["a1"]), "1/rad", "a_1 of (2.8)"),
-            "bound_b1": (num(bt["b1"]), "1", "b_1 of (2.8)"),
-            "bound_c1_star": (num(bt["c1_star"]), "rad", "c_1* of (2.8) (upper bound)"),
-            "bound_v_star": (num(bt["v_star"]), "rad", "v* of (2.7) (upper bound)"),
-            "bound_box_radius": (bt["box_radius"], "rad", "a priori box radius V"),
-            "bound_remainder_rad": (
-                num(bt["remainder_rad"]),
-                "rad",
-                "right-hand side of (2.8) (upper bound)",
-            ),
-            "drift_over_T_radau": (
-                cc["drift_over_T_radau"],
-                "rad/s",
-                "exact drift over T, Radau cross-check",
-            ),
-            "mean_drift_quadrature": (
-                cc["mean_drift_quadrature"],
-                "rad/s",
-                "mean drift over the true period, quadrature",
-            ),
-            "true_period_quadrature": (
-                cc["true_period_quadrature"],
-                "s",
-                "true nutation period, quadrature",
-            ),
-        }
-        data = {
-            name: xr.Variable((), value, {"units": unit, "long_name": long_name})
-            for name, (value, unit, long_name) in rows.items()
-        }
-        return xr.Dataset(
-            data,
+        return to_dataset(
+            {**d, "eps": self.eps},
+            _DRIFT_QUANTITIES,
             attrs={
                 "title": "Drift of a gimbaled gyroscope over one nutation period",
                 "source": "Kuzmina 1985, eqs. (1.3), (2.1), (2.8); Magnus averaging",
@@ -318,6 +247,75 @@ class GimbalDrift:
         from gyrodyn.plotting.gimbal import plot_gimbal_drift  # plotting is a higher layer
 
         return plot_gimbal_drift(self.to_xarray())
+
+
+def _num(x) -> float:
+    """A JSON number, NaN for a missing one."""
+    return math.nan if x is None else float(x)
+
+
+def _bound_end(k: int):
+    return lambda d: (d["drift_bound"] or [math.nan, math.nan])[k]
+
+
+def _term(key: str):
+    return lambda d: _num(d["bound_terms"][key])
+
+
+def _check(key: str):
+    return lambda d: d["cross_checks"][key]
+
+
+#: The exported numbers of :meth:`GimbalDrift.to_xarray`, declared once: scalars read from
+#: :meth:`GimbalDrift.to_dict` (nested ``bound_terms`` and ``cross_checks`` flattened,
+#: intervals split into ``_lower``/``_upper``). Those with a ``label`` are lines of the repr.
+_DRIFT_QUANTITIES = (
+    Quantity("beta0_deg", "deg", "initial inner-ring angle beta0"),
+    Quantity("alpha_rate0", "rad/s", "initial outer-ring rate alpha'0"),
+    Quantity("beta_rate0", "rad/s", "initial inner-ring rate beta'0"),
+    Quantity("T", "s", "period T of the first approximation"),
+    Quantity("time_scale_s", "s", "time scale t* of (2.2)"),
+    Quantity("eps", "1", "small parameter eps = max |x0| of (2.2)"),
+    Quantity("drift_over_T", "rad/s", "exact (alpha(T) - alpha0)/T, (2.1)",
+             label="exact drift (alpha(T) - alpha0)/T", fmt=".6f"),
+    Quantity("drift_bound_lower", "rad/s", "rigorous lower bound of the drift, (2.8)",
+             getter=_bound_end(0)),
+    Quantity("drift_bound_upper", "rad/s", "rigorous upper bound of the drift, (2.8)",
+             getter=_bound_end(1)),
+    Quantity("drift_bound_applies", "1", "1 if conditions (2.7) hold, else 0",
+             getter=lambda d: int(d["drift_bound_applies"])),
+    Quantity("alpha1_T", "rad", "first approximation alpha^(1)(T), (1.3)"),
+    Quantity("alpha2_T", "rad", "second-order term alpha^(2)(T), (1.3)"),
+    Quantity("alpha2_T_enclosure_lower", "rad", "rigorous lower bound of alpha^(2)(T)",
+             getter=lambda d: d["alpha2_T_enclosure"][0]),
+    Quantity("alpha2_T_enclosure_upper", "rad", "rigorous upper bound of alpha^(2)(T)",
+             getter=lambda d: d["alpha2_T_enclosure"][1]),
+    Quantity("alpha3_T", "rad", "third-order term alpha^(3)(T), (1.3)"),
+    Quantity("second_approximation_drift", "rad/s", "alpha^(2)(T)/T",
+             label="second approximation alpha2(T)/T", fmt=".6f"),
+    Quantity("mean_drift", "rad/s", "mean drift over the true nutation period"),
+    Quantity("true_period", "s", "true (nonlinear) nutation period"),
+    Quantity("magnus_drift", "rad/s", "Magnus mean drift (averaging)",
+             label="Magnus mean drift", fmt=".6f"),
+    Quantity("bound_a", "1/rad", "a of v <= c + b v + a v^2, (2.6)", getter=_term("a")),
+    Quantity("bound_b", "1", "b of v <= c + b v + a v^2, (2.6)", getter=_term("b")),
+    Quantity("bound_c", "rad", "c of v <= c + b v + a v^2, (2.6)", getter=_term("c")),
+    Quantity("bound_a1", "1/rad", "a_1 of (2.8)", getter=_term("a1")),
+    Quantity("bound_b1", "1", "b_1 of (2.8)", getter=_term("b1")),
+    Quantity("bound_c1_star", "rad", "c_1* of (2.8) (upper bound)", getter=_term("c1_star")),
+    Quantity("bound_v_star", "rad", "v* of (2.7) (upper bound)", getter=_term("v_star")),
+    Quantity("bound_box_radius", "rad", "a priori box radius V",
+             getter=lambda d: d["bound_terms"]["box_radius"]),
+    Quantity("bound_remainder_rad", "rad", "right-hand side of (2.8) (upper bound)",
+             getter=_term("remainder_rad")),
+    Quantity("drift_over_T_radau", "rad/s", "exact drift over T, Radau cross-check",
+             getter=_check("drift_over_T_radau")),
+    Quantity("mean_drift_quadrature", "rad/s", "mean drift over the true period, quadrature",
+             getter=_check("mean_drift_quadrature")),
+    Quantity("true_period_quadrature", "s", "true nutation period, quadrature",
+             getter=_check("true_period_quadrature")),
+)  # fmt: skip
+_REPR = {q.name: q for q in _DRIFT_QUANTITIES if q.label}
 
 
 def analyze_gimbal_drift(

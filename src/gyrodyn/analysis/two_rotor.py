@@ -6,6 +6,7 @@ import math
 import warnings
 from dataclasses import dataclass, field
 
+from gyrodyn.fields import Quantity, repr_lines, variables
 from gyrodyn.models.two_rotor_gyrocompass import (
     Form,
     HighLatitudeCompass,
@@ -49,7 +50,7 @@ class TwoRotorFloquet:
             f"{float(sol.boundary_distance):.4g}; growth rate {float(sol.growth_rate):.6g} 1/s",
             f"  band (4.11): nu^2 = {nu2:.6g}, Omega0^2 = {Om0_sq:.6g}, p^2 = {p2:.6g} 1/s^2 "
             f"({'inside' if inside else 'outside'}); mu = {float(hl.mu):.6g}",
-            f"  half-circulation amplification: {self.half_circulation_amplification:.6g}",
+            *repr_lines(self, _EXTRA_QUANTITIES),
         ]
         if self.warnings:
             lines.append(f"  warnings: {len(self.warnings)} (see .warnings)")
@@ -62,26 +63,9 @@ class TwoRotorFloquet:
         parameters of (4.5) (``nu2``, ``p2``, ``Omega0``, ``mu``, ``omega``) and the
         half-circulation amplification; every variable has ``units`` and ``long_name``.
         """
-        hl = self.high_latitude
         ds = self.solution.to_xarray(())
-        extra = {
-            "latitude": (math.degrees(self.latitude_rad), "deg", "latitude phi"),
-            "speed": (self.speed_m_s, "m/s", "ship speed v"),
-            "circulation_period": (self.period_s, "s", "circulation period T"),
-            "initial_course": (math.degrees(self.initial_course_rad), "deg", "initial course"),
-            "nu2": (float(hl.nu2), "1/s^2", "nu^2 = g/R"),
-            "p2": (float(hl.p2), "1/s^2", "p^2 = Pl s / (2B sin phi)^2"),
-            "Omega0": (float(hl.Omega0), "rad/s", "Omega0 of (4.5)"),
-            "mu": (float(hl.mu), "1", "mu = v / (R u cos phi)"),
-            "omega": (float(hl.omega_rad_s), "rad/s", "circulation frequency 2 pi / T"),
-            "half_circulation_amplification": (
-                self.half_circulation_amplification,
-                "1",
-                "max over [0, T/2] of the amplification in the energy norm (sect. 5)",
-            ),
-        }
-        for name, (value, units, long_name) in extra.items():
-            ds[name] = ((), value, {"units": units, "long_name": long_name})
+        for name, variable in variables(self, _EXTRA_QUANTITIES).items():
+            ds[name] = variable
         ds.attrs.update(
             model="two-rotor gyrocompass, Koshlyakov 1959",
             form=self.form,
@@ -165,6 +149,29 @@ class TwoRotorFloquet:
             },
             "warnings": self.warnings,
         }
+
+
+#: The quantities :meth:`TwoRotorFloquet.to_xarray` adds to those of the solution (scalars),
+#: declared once; the one with a ``label`` is also a line of the repr.
+_EXTRA_QUANTITIES = (
+    Quantity("latitude", "deg", "latitude phi", getter=lambda r: math.degrees(r.latitude_rad)),
+    Quantity("speed", "m/s", "ship speed v", getter=lambda r: r.speed_m_s),
+    Quantity("circulation_period", "s", "circulation period T", getter=lambda r: r.period_s),
+    Quantity("initial_course", "deg", "initial course",
+             getter=lambda r: math.degrees(r.initial_course_rad)),
+    Quantity("nu2", "1/s^2", "nu^2 = g/R", getter=lambda r: float(r.high_latitude.nu2)),
+    Quantity("p2", "1/s^2", "p^2 = Pl s / (2B sin phi)^2",
+             getter=lambda r: float(r.high_latitude.p2)),
+    Quantity("Omega0", "rad/s", "Omega0 of (4.5)", getter=lambda r: float(r.high_latitude.Omega0)),
+    Quantity("mu", "1", "mu = v / (R u cos phi)", getter=lambda r: float(r.high_latitude.mu)),
+    Quantity("omega", "rad/s", "circulation frequency 2 pi / T",
+             getter=lambda r: float(r.high_latitude.omega_rad_s)),
+    Quantity(
+        "half_circulation_amplification", "1",
+        "max over [0, T/2] of the amplification in the energy norm (sect. 5)",
+        label="half-circulation amplification",
+    ),
+)  # fmt: skip
 
 
 def analyze_two_rotor(

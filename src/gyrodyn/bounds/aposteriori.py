@@ -33,6 +33,7 @@ from flint import acb, arb, ctx
 from sympy.printing.pycode import PythonCodePrinter
 
 from gyrodyn.bounds.successive import CauchyProblem
+from gyrodyn.errors import InputError
 
 __all__ = ["AposterioriBound", "arb_lambdify", "remainder_bound"]
 
@@ -146,7 +147,7 @@ def remainder_bound(
         Working precision in bits.
     """
     if problem.rhs.has(problem.time):
-        raise ValueError("remainder_bound needs an autonomous problem (f free of time)")
+        raise InputError("problem", "f depends on time", "an autonomous problem (f free of time)")
     N = problem.dimension
     xs = problem.state
     A = problem.linear_matrix

@@ -23,6 +23,8 @@ import sympy as sp
 from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
 
+from gyrodyn.errors import InputError
+
 __all__ = ["CauchyProblem", "SuccessiveApproximations", "successive_approximations"]
 
 
@@ -48,10 +50,17 @@ class CauchyProblem:
     def __post_init__(self) -> None:
         at0 = self.rhs.subs({x: 0 for x in self.state})
         if any(sp.simplify(e) != 0 for e in at0):
-            raise ValueError(f"f(0, t) must vanish (an equilibrium at x = 0), got {list(at0)}")
+            raise InputError(
+                "rhs", f"f(0, t) = {list(at0)}", "f(0, t) = 0 (an equilibrium at x = 0)"
+            )
         extra = self.rhs.free_symbols - set(self.state) - {self.time}
         if extra:
-            raise ValueError(f"rhs has free symbols {sorted(map(str, extra))}: substitute them")
+            raise InputError(
+                "rhs",
+                f"free symbols {sorted(map(str, extra))}",
+                "symbols of the state and time only",
+                "Substitute the parameters' values",
+            )
 
     @property
     def dimension(self) -> int:
@@ -136,7 +145,7 @@ def successive_approximations(
     lambdified; the joint system for ``(x_1, ..., x_n)`` is integrated once.
     """
     if n < 1:
-        raise ValueError("n >= 1")
+        raise InputError("n", f"n = {n}", "n >= 1")
     N = problem.dimension
     x0 = np.asarray(x0, dtype=float)
     t_eval = np.asarray(t_eval, dtype=float)

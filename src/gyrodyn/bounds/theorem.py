@@ -6,7 +6,7 @@ matrix satisfies ``||U(t, s)|| <= C`` (1.4), then for every T > 0 there are ``ep
     ||x(t) - X_n(t)|| <= C_* eps^(n+1) (t^(n^2) + t),   0 <= eps <= eps_*,  0 <= t <= T eps^-theta
 
 (theta = 1/n for n > 1, any 0 < theta < 1 for n = 1; max norms, matrix norm = max row sum).
-The proof's chain, re-derived here (the OCR'd (1.10)-(1.13) are partly garbled) with explicit
+The proof's chain, re-derived here (the printed (1.10)-(1.13) are partly garbled) with explicit
 constants, is:
 
 * C: sup of ||Phi(sigma)|| over sigma >= 0 (the flow is periodic here: one period, subdivided);
@@ -41,6 +41,7 @@ from flint import arb, ctx
 
 from gyrodyn.bounds.aposteriori import arb_lambdify
 from gyrodyn.bounds.successive import CauchyProblem
+from gyrodyn.errors import InputError
 
 __all__ = ["TheoremConstants", "theorem_constants"]
 
@@ -68,9 +69,11 @@ class TheoremConstants:
     def bound(self, eps: float, t: float) -> float:
         """``C_* eps^(n+1) (t^(n^2) + t)``; valid for eps <= eps_*, t <= T eps^-theta."""
         if eps > self.eps_star or t > self.T * eps ** (-self.theta):
-            raise ValueError(
+            raise InputError(
+                "eps",
                 f"outside the theorem's range: eps = {eps:.3g} (eps_* = {self.eps_star:.3g}), "
-                f"t = {t:.3g} (T eps^-theta = {self.T * eps ** (-self.theta):.3g})"
+                f"t = {t:.3g} (T eps^-theta = {self.T * eps ** (-self.theta):.3g})",
+                "0 < eps <= eps_* and 0 <= t <= T eps^-theta",
             )
         n = self.n
         return self.C_star * eps ** (n + 1) * (t ** (n * n) + t)
@@ -117,12 +120,12 @@ def theorem_constants(
         Radius of the box where the derivatives of f are bounded.
     """
     if n not in (1, 2):
-        raise ValueError("theorem constants are implemented for n = 1 and n = 2")
+        raise InputError("n", f"n = {n}", "n = 1 or n = 2 (the theorem's constants)")
     theta = (1.0 / n if n > 1 else 0.5) if theta is None else theta
     if n > 1 and abs(theta - 1.0 / n) > 1e-15:
-        raise ValueError("for n > 1 the theorem has theta = 1/n")
+        raise InputError("theta", f"theta = {theta}", "theta = 1/n for n > 1")
     if not (0 < theta < 1):
-        raise ValueError("0 < theta < 1")
+        raise InputError("theta", f"theta = {theta}", "0 < theta < 1")
     N = problem.dimension
     xs = problem.state
     old = ctx.prec

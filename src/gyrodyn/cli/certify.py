@@ -2,92 +2,66 @@
 
 from __future__ import annotations
 
-import json
 from typing import Annotated
 
 import typer
 from rich.console import Console
 from rich.table import Table
 
-from gyrodyn.cli.common import (
-    PL_DEFAULT,
-    S_DEFAULT,
-    TWO_B_DEFAULT,
-    PlOption,
-    StiffnessOption,
-    TwoBOption,
-    fail,
-    parse_range,
-)
-from gyrodyn.errors import InputError
+from gyrodyn.cli.common import echo_json, fail
+from gyrodyn.cli.spaces import option_names, parse_values, space_options
+from gyrodyn.errors import GyrodynError, InputError
+from gyrodyn.models.two_rotor_gyrocompass.space import TWO_ROTOR, TWO_ROTOR_SPACE
 
 certify_app = typer.Typer(
     help="Guaranteed (validated) verdicts: proved, disproved or undecided.", no_args_is_help=True
 )
 
-_KINDS = {
-    "latitude": "angle",
-    "speed": "speed",
-    "circulation-period": "time",
-    "initial-course": "angle",
-    "Pl": "torque",
-    "s": "torque",
-    "2B": "angular_momentum",
-}
+#: certify proves the forms it can write in ball arithmetic (not the full form (1.2))
+_FORMS = ("simplified", "exact")
 
 
 @certify_app.command("two-rotor")
+@space_options(TWO_ROTOR_SPACE, ranges=TWO_ROTOR_SPACE.names)
 def certify_two_rotor_cmd(
-    latitude: Annotated[str, typer.Option(help="Latitude.")] = "80deg",
-    speed: Annotated[str, typer.Option(help="Ship speed.")] = "30kn",
-    circulation_period: Annotated[str, typer.Option(help="Circulation period T.")] = "4min",
-    initial_course: Annotated[str, typer.Option(help="Course at t = 0.")] = "0deg",
-    Pl: PlOption = PL_DEFAULT,
-    s: StiffnessOption = S_DEFAULT,
-    two_B: TwoBOption = TWO_B_DEFAULT,
-    latitude_range: Annotated[
-        str | None, typer.Option(help="A box instead: LO:HI, e.g. 79.9deg:80.1deg.")
-    ] = None,
-    speed_range: Annotated[str | None, typer.Option(help="LO:HI, e.g. 29kn:31kn.")] = None,
-    circulation_period_range: Annotated[
-        str | None, typer.Option(help="LO:HI, e.g. 3.9min:4.1min.")
-    ] = None,
-    form: Annotated[
-        str, typer.Option(help="simplified (4.5) or exact (2.3) with (3.4)/(3.5).")
-    ] = "simplified",
     prec: Annotated[int, typer.Option(help="Bits of the ball arithmetic (53 and up).")] = 53,
     max_prec: Annotated[
         int, typer.Option(help="An undecided point is retried at doubled precision up to this.")
     ] = 256,
     max_depth: Annotated[int, typer.Option(help="Bisections of an undecided box.")] = 6,
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
+    *,
+    values: dict,
+    choices: dict,
+    ranges: dict,
 ) -> None:
     """Prove or disprove Lyapunov stability (3.8) of the two-rotor gyrocompass (Koshlyakov
-    1959) on circulations to port, for a point or for every point of a parameter box."""
+    1959) on circulations to port, for a point or for every point of a parameter box
+    (--NAME-range LO:HI for any parameter; --form simplified or exact)."""
+    import numpy as np
+
     from gyrodyn.analysis.certify import certify_two_rotor
     from gyrodyn.bounds.validated.certificates import Verdict
     from gyrodyn.bounds.validated.decimals import decimal_interval
-    from gyrodyn.units import parse_quantity
 
+    form = choices["form"]
     try:
-        if form not in ("simplified", "exact"):
-            raise InputError("--form", f"got {form!r}", "simplified or exact")
+        if form not in _FORMS:
+            raise InputError(
+                "--form", f"got {form!r}", " or ".join(_FORMS),
+                "The full form (1.2) is not written in ball arithmetic; certify the exact "
+                "form (2.3), which equals it under the tuning (2.2)",
+            )  # fmt: skip
         if not 53 <= prec <= 4096:
             raise InputError("--prec", f"got {prec}", "53 to 4096 bits")
         if not 0 <= max_depth <= 16:
             raise InputError("--max-depth", f"got {max_depth}", "0 to 16")
-        values = {
-            "latitude": latitude, "speed": speed, "circulation-period": circulation_period,
-            "initial-course": initial_course, "Pl": Pl, "s": s, "2B": two_B,
-        }  # fmt: skip
-        box: dict = {k: parse_quantity(v, _KINDS[k], f"--{k}") for k, v in values.items()}
-        ranges = {
-            "latitude": latitude_range, "speed": speed_range,
-            "circulation-period": circulation_period_range,
-        }  # fmt: skip
+        box: dict = parse_values(TWO_ROTOR_SPACE, values)
         for k, text in ranges.items():
             if text is not None:
-                box[k] = parse_range(text, _KINDS[k], f"--{k}-range")
+                box[k] = TWO_ROTOR_SPACE[k].parse_range(text, f"--{k}-range")
+        # the conditions that involve a choice, on the box's end points (as chart and floquet)
+        TWO_ROTOR.check({k: np.atleast_1d(v) for k, v in box.items()}, form=form)
         is_box = any(isinstance(v, tuple) and v[0] < v[1] for v in box.values())
         p = prec
         while True:
@@ -95,11 +69,11 @@ def certify_two_rotor_cmd(
             if cert.verdict is not Verdict.UNDECIDED or is_box or 2 * p > max_prec:
                 break
             p *= 2  # a point: more bits narrow the enclosure
-    except InputError as exc:
-        fail(exc)
+    except GyrodynError as exc:
+        fail(exc, option_names(TWO_ROTOR_SPACE))
     out = cert.to_dict()
     if as_json:
-        typer.echo(json.dumps(out, indent=2, allow_nan=False))
+        echo_json(out)
         return
     t = Table(title=f"Two-rotor gyrocompass, form {form}: {cert.verdict.message}")
     t.add_column("quantity")

@@ -1,8 +1,11 @@
-"""``gyrodyn chart two-rotor``: stability charts over a parameter plane."""
+"""``gyrodyn chart MODEL``: stability charts of any periodic model over a parameter plane.
+
+One command per built-in model (its options generated from the model's parameter space) and
+``chart system --file F.toml`` for a user's own periodic system; all share :func:`run_chart_cli`.
+"""
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 from typing import Annotated
@@ -11,90 +14,75 @@ import typer
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
-from gyrodyn.cli.common import (
-    PL_DEFAULT,
-    S_DEFAULT,
-    TWO_B_DEFAULT,
-    PlOption,
-    StiffnessOption,
-    TwoBOption,
-    fail,
-)
-from gyrodyn.errors import InputError
+from gyrodyn.cli.common import check_writable, echo_json, fail
+from gyrodyn.cli.spaces import option_names, parse_settings, parse_values, space_options
+from gyrodyn.errors import GyrodynError, InputError
 
 chart_app = typer.Typer(help="Stability charts over parameter planes.", no_args_is_help=True)
 
+XOption = Annotated[str | None, typer.Option("--x", help="Axis NAME=START:STOP:COUNT.")]
+YOption = Annotated[str | None, typer.Option("--y", help="Axis NAME=START:STOP:COUNT.")]
+SetOption = Annotated[
+    list[str] | None,
+    typer.Option("--set", help="Fixed parameter NAME=VALUE (with its unit); repeatable."),
+]
+RtolOption = Annotated[float, typer.Option(help="Integration tolerance.")]
+ChunkOption = Annotated[int, typer.Option(help="Points per chunk (bounds the memory).")]
+OutOption = Annotated[Path, typer.Option(help="NetCDF file for the chart.")]
+PngOption = Annotated[Path | None, typer.Option(help="PNG picture of the chart.")]
+SvgOption = Annotated[Path | None, typer.Option(help="SVG picture of the chart.")]
+WorkdirOption = Annotated[
+    Path | None, typer.Option(help="Chunk directory (default OUT.parts); reruns resume.")
+]
+SchedulerOption = Annotated[
+    str | None, typer.Option(help="Address of a dask.distributed scheduler.")
+]
+DaskLocalOption = Annotated[
+    int | None, typer.Option(help="Start a local dask cluster with N workers.")
+]
+AdaptiveOption = Annotated[
+    bool, typer.Option(help="Boundary-first: refine only near boundaries (no resume).")
+]
+LevelsOption = Annotated[int, typer.Option(help="Adaptive: coarse lattice every 2^LEVELS points.")]
+MaxPointsOption = Annotated[
+    int, typer.Option(help="Refuse a chart of more points than this (raise it on purpose).")
+]
+JsonOption = Annotated[bool, typer.Option("--json", help="Print a JSON summary.")]
 
-@chart_app.command("two-rotor")
-def chart_two_rotor(
-    x: Annotated[
-        str, typer.Option("--x", help="Axis NAME=START:STOP:COUNT.")
-    ] = "speed=0kn:40kn:400",
-    y: Annotated[str, typer.Option("--y", help="Axis NAME=START:STOP:COUNT.")] = (
-        "circulation-period=1min:15min:400"
-    ),
-    latitude: Annotated[str, typer.Option(help="Fixed latitude (unless an axis).")] = "80deg",
-    speed: Annotated[str, typer.Option(help="Fixed ship speed.")] = "30kn",
-    circulation_period: Annotated[str, typer.Option(help="Fixed circulation period.")] = "4min",
-    initial_course: Annotated[str, typer.Option(help="Course at t = 0.")] = "0deg",
-    Pl: PlOption = PL_DEFAULT,
-    s: StiffnessOption = S_DEFAULT,
-    two_B: TwoBOption = TWO_B_DEFAULT,
-    form: Annotated[str, typer.Option(help="simplified (4.5), exact (2.3) or full (1.2).")] = (
-        "simplified"
-    ),
-    rtol: Annotated[float, typer.Option(help="Integration tolerance.")] = 1e-10,
-    chunk: Annotated[int, typer.Option(help="Points per chunk (bounds the memory).")] = 4096,
-    out: Annotated[Path, typer.Option(help="NetCDF file for the chart.")] = Path("chart.nc"),
-    png: Annotated[Path | None, typer.Option(help="PNG picture of the chart.")] = None,
-    svg: Annotated[Path | None, typer.Option(help="SVG picture of the chart.")] = None,
-    workdir: Annotated[
-        Path | None, typer.Option(help="Chunk directory (default OUT.parts); reruns resume.")
-    ] = None,
-    scheduler: Annotated[
-        str | None, typer.Option(help="Address of a dask.distributed scheduler.")
-    ] = None,
-    dask_local: Annotated[
-        int | None, typer.Option(help="Start a local dask cluster with N workers.")
-    ] = None,
-    adaptive: Annotated[
-        bool, typer.Option(help="Boundary-first: refine only near boundaries (no resume).")
-    ] = False,
-    levels: Annotated[
-        int, typer.Option(help="Adaptive: coarse lattice every 2^LEVELS points.")
-    ] = 4,
-    as_json: Annotated[bool, typer.Option("--json", help="Print a JSON summary.")] = False,
-) -> None:
-    """Lyapunov's verdict (3.8) for the two-rotor gyrocompass (Koshlyakov 1959) on
-    circulations, over a plane of two parameters; the paper's point is marked."""
+#: Names the chart core gives its arguments -> the options that set them.
+_OPTIONS = {
+    "x": "--x", "y": "--y", "rtol": "--rtol", "chunk_size": "--chunk", "levels": "--levels",
+    "max_points": "--max-points",
+}  # fmt: skip
+
+
+def run_chart_cli(
+    model, values: dict[str, str], labels: dict[str, str], choices: dict[str, str], *,
+    x: str, y: str, rtol: float, chunk: int, out: Path, png: Path | None, svg: Path | None,
+    workdir: Path | None, scheduler: str | None, dask_local: int | None, adaptive: bool,
+    levels: int, max_points: int, as_json: bool,
+) -> None:  # fmt: skip
+    """Everything ``chart MODEL`` does, for any model: parse, compute (resumable), write."""
     import numpy as np
 
-    from gyrodyn.sweep import DEFAULTS, PARAMETERS, Axis, TwoRotorChart, run_chart
+    from gyrodyn.sweep import Axis, Chart, run_chart
     from gyrodyn.sweep.chart import write_netcdf
-    from gyrodyn.units import parse_quantity
 
     client = cluster = None
+    names = {**_OPTIONS, **labels}
     try:
         if scheduler is not None and dask_local is not None:
             raise InputError("--scheduler", "given with --dask-local", "one of the two")
         if dask_local is not None and dask_local < 1:
             raise InputError("--dask-local", f"got {dask_local}", "N >= 1 workers")
-        ax, ay = Axis.parse(x, "--x"), Axis.parse(y, "--y")
-        given = {
-            "latitude": (latitude, "--latitude"),
-            "speed": (speed, "--speed"),
-            "circulation-period": (circulation_period, "--circulation-period"),
-            "initial-course": (initial_course, "--initial-course"),
-            "Pl": (Pl, "--Pl"),
-            "s": (s, "--s"),
-            "2B": (two_B, "--2B"),
-        }
-        fixed = {
-            name: parse_quantity(text, PARAMETERS[name].kind, flag)
-            for name, (text, flag) in given.items()
-            if name not in (ax.name, ay.name)
-        }
-        chart = TwoRotorChart(ax, ay, fixed, form=form, rtol=rtol, chunk_size=chunk)
+        space = model.space
+        ax, ay = Axis.parse(x, space, "--x"), Axis.parse(y, space, "--y")
+        given = {k: v for k, v in values.items() if k not in (ax.name, ay.name)}
+        fixed = parse_values(space, given, labels)
+        chart = Chart(model, ax, ay, fixed, choices, rtol=rtol, chunk_size=chunk,
+                      max_points=max_points)  # fmt: skip
+        for path in (out, png, svg):
+            check_writable(path)
         if dask_local is not None:
             from distributed import Client, LocalCluster
 
@@ -115,10 +103,7 @@ def chart_two_rotor(
         if adaptive:
             from gyrodyn.sweep.adaptive import run_adaptive
 
-            try:
-                ds, _ = run_adaptive(chart, levels=levels)
-            except ValueError as exc:
-                raise InputError("--levels", str(exc), "axis counts k 2^LEVELS + 1") from None
+            ds, _ = run_adaptive(chart, levels=levels)
         else:
             with bar:
                 task = bar.add_task("chunks", total=len(chart.chunks()))
@@ -126,8 +111,8 @@ def chart_two_rotor(
                     chart, work, client=client, lazy=True,
                     progress=lambda d, n: bar.update(task, completed=d),
                 )  # fmt: skip
-    except InputError as exc:
-        fail(exc)
+    except GyrodynError as exc:
+        fail(exc, names)
     finally:
         if client is not None:
             client.close()
@@ -145,22 +130,8 @@ def chart_two_rotor(
         matplotlib.use("Agg")
         from gyrodyn.plotting.chart import plot_stability_chart
 
-        point = {k: v for k, v in DEFAULTS.items()}
-        mark = None
-        # the star is the paper's point: only where every fixed parameter is the paper's too
-        paper_plane = all(
-            np.allclose(chart.values(k), v, rtol=1e-12, atol=0)
-            for k, v in point.items()
-            if k not in (ax.name, ay.name)
-        )
-        if paper_plane and ax.name in point and ay.name in point:
-            from gyrodyn.sweep.grid import display_values
-
-            mark = (
-                float(display_values(ax.parameter, np.array([point[ax.name]]))[0]),
-                float(display_values(ay.parameter, np.array([point[ay.name]]))[0]),
-            )
-        fig, _ = plot_stability_chart(ds, mark=mark)
+        overlays = model.overlays(ax, ay, chart.fixed, **chart.choices)
+        fig, _ = plot_stability_chart(ds, mark=chart.reference_mark(), overlays=overlays)
         for path in (png, svg):
             if path is not None:
                 fig.savefig(path, dpi=120)
@@ -170,13 +141,89 @@ def chart_two_rotor(
         for code, name in enumerate(ds["verdict"].attrs["flag_meanings"].split())
     }
     counts["FAILED"] = int(np.sum(ds["verdict"].values < 0))
-    summary = {"points": int(chart.n_points), "verdicts": counts, "files": files,
-               "chart_key": ds.attrs["chart_key"],
+    summary = {"model": model.name, "points": int(chart.n_points), "verdicts": counts,
+               "files": files, "chart_key": ds.attrs["chart_key"],
                "evaluated": int(ds.attrs.get("evaluated_points", chart.n_points))}  # fmt: skip
     if as_json:
-        typer.echo(json.dumps(summary, indent=2))
+        echo_json(summary)
     else:
         Console().print(
             f"{chart.n_points} points; " + ", ".join(f"{k}: {v}" for k, v in counts.items())
         )
         Console().print("wrote " + ", ".join(files))
+
+
+def register_model_chart(model, app: typer.Typer = chart_app) -> None:
+    """``gyrodyn chart NAME`` for a periodic model: its parameter options from its space."""
+    x0, y0 = model.default_axes
+
+    @space_options(model.space, help_prefix="Fixed (unless an axis): ")
+    def command(
+        x: XOption = x0, y: YOption = y0, rtol: RtolOption = 1e-10, chunk: ChunkOption = 4096,
+        out: OutOption = Path("chart.nc"), png: PngOption = None, svg: SvgOption = None,
+        workdir: WorkdirOption = None, scheduler: SchedulerOption = None,
+        dask_local: DaskLocalOption = None, adaptive: AdaptiveOption = False,
+        levels: LevelsOption = 4, max_points: MaxPointsOption = 10_000_000,
+        as_json: JsonOption = False, *, values: dict, choices: dict,
+    ) -> None:  # fmt: skip
+        labels = option_names(model.space)
+        run_chart_cli(
+            model, values, labels, choices, x=x, y=y, rtol=rtol, chunk=chunk, out=out,
+            png=png, svg=svg, workdir=workdir, scheduler=scheduler, dask_local=dask_local,
+            adaptive=adaptive, levels=levels, max_points=max_points, as_json=as_json,
+        )  # fmt: skip
+
+    command.__doc__ = chart_help(model)
+    app.command(model.name)(command)
+
+
+def chart_help(model) -> str:
+    criterion = (
+        "Lyapunov's verdict (3.8)" if model.reciprocal
+        else "The verdict from the multipliers (with Krein signatures)"
+    )  # fmt: skip
+    mark = f"; {model.reference_label} is marked" if model.reference else ""
+    return f"{criterion} for the {model.title}, over a plane of two of its parameters{mark}."
+
+
+@chart_app.command("system")
+def chart_system(
+    file: Annotated[Path, typer.Option("--file", help="The system's TOML file.")],
+    x: XOption = None, y: YOption = None, settings: SetOption = None,
+    rtol: RtolOption = 1e-10, chunk: ChunkOption = 4096,
+    out: OutOption = Path("chart.nc"), png: PngOption = None, svg: SvgOption = None,
+    workdir: WorkdirOption = None, scheduler: SchedulerOption = None,
+    dask_local: DaskLocalOption = None, adaptive: AdaptiveOption = False,
+    levels: LevelsOption = 4, max_points: MaxPointsOption = 10_000_000,
+    as_json: JsonOption = False,
+) -> None:  # fmt: skip
+    """The stability chart of a user-defined linear periodic system x' = A(t; p) x (a TOML
+    file, see examples/systems/) over a plane of two of its parameters."""
+    try:
+        from gyrodyn.models.periodic_system import load_system
+
+        model = load_system(file)
+        values = parse_settings(settings or [])
+        if x is None or y is None:
+            raise InputError(
+                "--x" if x is None else "--y", "missing", "NAME=START:STOP:COUNT",
+                f"Parameters of {file}: {', '.join(model.space.names)}",
+            )  # fmt: skip
+    except GyrodynError as exc:
+        fail(exc)
+    labels = {name: f"--set {name}" for name in model.space.names}
+    run_chart_cli(
+        model, values, labels, {}, x=x, y=y, rtol=rtol, chunk=chunk, out=out, png=png,
+        svg=svg, workdir=workdir, scheduler=scheduler, dask_local=dask_local,
+        adaptive=adaptive, levels=levels, max_points=max_points, as_json=as_json,
+    )  # fmt: skip
+
+
+def _register_builtin() -> None:
+    from gyrodyn.models.catalog import periodic_models
+
+    for model in periodic_models().values():
+        register_model_chart(model)
+
+
+_register_builtin()

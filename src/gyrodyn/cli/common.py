@@ -10,9 +10,10 @@ import typer
 from rich.console import Console
 from rich.markup import escape
 
-from gyrodyn.errors import InputError
+from gyrodyn.errors import GyrodynError, InputError
 
 __all__ = [
+    "OPTION_NAMES",
     "PL_DEFAULT",
     "S_DEFAULT",
     "TWO_B_DEFAULT",
@@ -21,7 +22,11 @@ __all__ = [
     "StiffnessOption",
     "TurnRateOption",
     "TwoBOption",
+    "check_writable",
+    "echo_json",
     "fail",
+    "json_text",
+    "option_name",
     "parse_compass",
     "parse_range",
     "progress_bar",
@@ -49,13 +54,84 @@ TurnRateOption = Annotated[
 ]
 
 
-def fail(exc: InputError) -> None:
-    """Print ``exc`` as one line on stderr and exit with code 2 (no traceback)."""
+#: The names the core gives its arguments -> the options that set them, for every command;
+#: a model parameter ``NAME`` is ``--NAME`` (see :func:`option_name`).
+OPTION_NAMES = {
+    "rtol": "--rtol", "chunk_size": "--chunk", "form": "--form", "levels": "--levels",
+    "max_points": "--max-points", "prec": "--prec", "max_prec": "--max-prec",
+    "max_depth": "--max-depth",
+}  # fmt: skip
+
+
+def option_name(parameter: str, names: dict[str, str] | None = None) -> str:
+    """The option (or file key) the user typed for a core parameter name."""
+    if names and parameter in names:
+        return names[parameter]
+    return OPTION_NAMES.get(parameter, parameter)
+
+
+def fail(exc: GyrodynError, names: dict[str, str] | None = None) -> None:
+    """Print ``exc`` as one line on stderr and exit with its code (2 for bad input, 4 for a
+    numerical failure; no traceback). ``names`` maps the core's parameter names to the
+    options of this command (by default :data:`OPTION_NAMES`)."""
+    if isinstance(exc, InputError) and option_name(exc.parameter, names) != exc.parameter:
+        exc = exc.renamed(option_name(exc.parameter, names))
     # escaped: messages name TOML tables like [rolling], which rich would take for markup
     Console(stderr=True, soft_wrap=True).print(
         f"[red]error:[/] {escape(str(exc))}", highlight=False
     )
-    raise typer.Exit(code=2)
+    raise typer.Exit(code=exc.exit_code)
+
+
+def json_text(obj) -> str:
+    """``obj`` as indented JSON; a non-finite number (an amplification that overflowed, a
+    quantity undefined at a point) becomes ``null``, never ``NaN``/``Infinity``, which JSON
+    readers refuse."""
+    import json
+    import math
+
+    def clean(x):
+        if isinstance(x, float) and not math.isfinite(x):
+            return None
+        if isinstance(x, dict):
+            return {k: clean(v) for k, v in x.items()}
+        if isinstance(x, list | tuple):
+            return [clean(v) for v in x]
+        return x
+
+    return json.dumps(clean(obj), indent=2, allow_nan=False)
+
+
+def echo_json(obj) -> None:
+    """Print :func:`json_text` of ``obj`` on stdout."""
+    typer.echo(json_text(obj))
+
+
+def check_writable(path: Path | None, *, directory: bool = False) -> None:
+    """Refuse an output path that cannot be written, before anything is computed.
+
+    Parameters
+    ----------
+    path : Path or None
+        A file to write (or, with ``directory``, a directory to create or fill).
+    """
+    import os
+
+    if path is None:
+        return
+    label = str(path)
+    if directory:
+        if path.exists() and not path.is_dir():
+            raise InputError(label, "is a file, not a directory", "a directory path")
+    elif path.is_dir():
+        raise InputError(label, "is a directory", "a file path", "Name a file in it")
+    probe = path if directory and path.exists() else path.parent
+    while not probe.exists():
+        probe = probe.parent
+    if not probe.is_dir():
+        raise InputError(label, f"{probe} is a file, not a directory", "a writable path")
+    if not os.access(probe, os.W_OK | os.X_OK):
+        raise InputError(label, f"{probe} is not writable", "a writable path")
 
 
 def warn(messages) -> None:
@@ -68,7 +144,7 @@ def warn(messages) -> None:
 
 def as_option(exc: InputError, option: str) -> InputError:
     """The same error under the name the user typed (a model names its own parameters)."""
-    return InputError(option, exc.problem, exc.allowed, exc.hint)
+    return exc.renamed(option)
 
 
 def parse_range(text: str, kind: str, option: str, *, strict: bool = False) -> tuple[float, float]:

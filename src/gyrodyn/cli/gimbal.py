@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 import warnings
 from typing import Annotated
@@ -11,8 +10,8 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from gyrodyn.cli.common import fail, parse_range
-from gyrodyn.errors import InputError
+from gyrodyn.cli.common import echo_json, fail, parse_range
+from gyrodyn.errors import GyrodynError, InputError
 
 drift_app = typer.Typer(help="Drift of gyroscopes (Kuzmina 1985).", no_args_is_help=True)
 
@@ -87,10 +86,10 @@ def drift_gimbal(
         out = result.to_dict()
         if validated:
             out.update(_validated(gyro, b0, ad0, bd0, prec, box, max_pieces))
-    except InputError as exc:
+    except GyrodynError as exc:
         fail(exc)
     if as_json:
-        typer.echo(json.dumps(out, indent=2, allow_nan=False))
+        echo_json(out)
         return
     table = Table(title=f"Gimbal drift at beta0 = {math.degrees(b0):.6g} deg (Kuzmina 1985)")
     table.add_column("quantity")

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Annotated
 
@@ -12,12 +11,14 @@ from rich.console import Console
 from gyrodyn.cli.common import (
     ScenarioOption,
     TurnRateOption,
+    check_writable,
+    echo_json,
     fail,
     progress_bar,
     voyage_from_options,
     write_histories,
 )
-from gyrodyn.errors import InputError
+from gyrodyn.errors import GyrodynError, InputError
 
 derive_app = typer.Typer(help="Print derived equations (SymPy).", no_args_is_help=True)
 simulate_app = typer.Typer(help="Integrate a model along a voyage.", no_args_is_help=True)
@@ -108,6 +109,7 @@ def simulate_gyroframe_cmd(
     from gyrodyn.units import parse_quantity
 
     try:
+        check_writable(out, directory=True)  # before the run, not after it
         if fmt not in ("netcdf", "csv", "both"):
             raise InputError("--format", f"got {fmt!r}", "netcdf, csv or both")
         if not (0 < rtol < 1e-3):
@@ -146,7 +148,7 @@ def simulate_gyroframe_cmd(
                 frame, TrihedronMotion(tracked, label), total, offsets_rad=offsets, rtol=rtol,
                 atol=rtol * 1e-3,
             )  # fmt: skip
-    except InputError as exc:
+    except GyrodynError as exc:
         fail(exc)
 
     files = write_histories(run, out, "gyroframe", fmt)
@@ -163,7 +165,7 @@ def simulate_gyroframe_cmd(
         "files": files,
     }
     if as_json:
-        typer.echo(json.dumps(summary, indent=2, allow_nan=False))
+        echo_json(summary)
     else:
         c = Console()
         c.print(f"{run.message}; t = {summary['duration_s']:.6g} s")

@@ -9,7 +9,6 @@ from __future__ import annotations
 import json
 import sys
 import time
-import warnings
 from pathlib import Path
 from typing import Annotated
 
@@ -21,19 +20,14 @@ import gyrodyn.cli.two_rotor  # noqa: F401 (registers the command)
 from gyrodyn.cli.certify import certify_app
 from gyrodyn.cli.chart import chart_app
 from gyrodyn.cli.common import (
-    PL_DEFAULT,
-    S_DEFAULT,
-    TWO_B_DEFAULT,
-    PlOption,
-    StiffnessOption,
-    TwoBOption,
+    check_writable,
+    echo_json,
     fail,
-    parse_compass,
-    warn,
 )
+from gyrodyn.cli.floquet import floquet_app
 from gyrodyn.cli.gimbal import drift_app
 from gyrodyn.cli.gyroframe import derive_app, simulate_app
-from gyrodyn.errors import GyrodynWarning, InputError
+from gyrodyn.errors import GyrodynError, InputError
 
 app = typer.Typer(
     name="gyrodyn",
@@ -41,9 +35,6 @@ app = typer.Typer(
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
-)
-floquet_app = typer.Typer(
-    help="Floquet (periodic-coefficient) stability analyses.", no_args_is_help=True
 )
 app.add_typer(floquet_app, name="floquet")
 app.add_typer(derive_app, name="derive")
@@ -57,7 +48,7 @@ JsonFlag = Annotated[bool, typer.Option("--json", help="Print one JSON object in
 
 def _emit(obj: dict, as_json: bool, table_fn) -> None:
     if as_json:
-        typer.echo(json.dumps(obj, indent=2, allow_nan=False))
+        echo_json(obj)
     else:
         Console(width=None if sys.stdout.isatty() else 140).print(table_fn(obj))
 
@@ -83,14 +74,18 @@ def reproduce(
         ),
     ] = True,
 ) -> None:
-    """Reproduce every published number of the seed papers, side by side with ours."""
+    """Reproduce every published number of the three papers, side by side with ours."""
     from gyrodyn.report.text import reproduction_table, truncation_table
     from gyrodyn.reproduce import PAPERS
 
     names = list(PAPERS) if paper == "all" else [paper]
     unknown = [n for n in names if n not in PAPERS]
-    if unknown:
-        fail(InputError("PAPER", f"unknown paper {unknown[0]!r}", "all, " + ", ".join(PAPERS)))
+    try:
+        if unknown:
+            raise InputError("PAPER", f"unknown paper {unknown[0]!r}", "all, " + ", ".join(PAPERS))
+        check_writable(out, directory=True)
+    except GyrodynError as exc:
+        fail(exc)
     t_start = time.perf_counter()
     results = {n: PAPERS[n]() for n in names}
     payload = results[names[0]] if len(names) == 1 else {"papers": results}
@@ -114,7 +109,7 @@ def reproduce(
         }  # fmt: skip
         (out / "manifest.json").write_text(json.dumps(manifest, indent=2))
     if as_json:
-        typer.echo(json.dumps(payload, indent=2, allow_nan=False))
+        echo_json(payload)
     else:
         console = Console(width=None if sys.stdout.isatty() else 140)
         for r in results.values():
@@ -123,7 +118,7 @@ def reproduce(
                 console.print(truncation_table(r["truncation_mu"]))
             if "misprints" in r:
                 for eq_, text in r["misprints"].items():
-                    console.print(f"[bold]Seed text, {escape(eq_)}:[/] {escape(text)}")
+                    console.print(f"[bold]Printed text, {escape(eq_)}:[/] {escape(text)}")
             if "discrepancy" in r:
                 console.print(
                     "[bold]Printed vs physical parameters:[/] " + r["discrepancy"]["explanation"]
@@ -139,50 +134,28 @@ def reproduce(
         raise typer.Exit(code=1)
 
 
-@floquet_app.command("two-rotor")
-def floquet_two_rotor(
-    latitude: Annotated[str, typer.Option(help="Latitude, e.g. 80deg.")] = "80deg",
-    speed: Annotated[str, typer.Option(help="Ship speed, e.g. 30kn or 15m/s.")] = "30kn",
-    circulation_period: Annotated[
-        str, typer.Option(help="Circulation period T, e.g. 4min.")
-    ] = "4min",
-    Pl: PlOption = PL_DEFAULT,
-    s: StiffnessOption = S_DEFAULT,
-    two_B: TwoBOption = TWO_B_DEFAULT,
-    form: Annotated[
-        str, typer.Option(help="simplified (4.5), exact (2.3) or full (1.2).")
-    ] = "simplified",
-    initial_course: Annotated[
-        str, typer.Option(help="Course at t = 0 (0deg North, 90deg East).")
-    ] = "0deg",
-    rtol: Annotated[float, typer.Option(help="Integration tolerance.")] = 1e-10,
-    as_json: JsonFlag = False,
-) -> None:
-    """Monodromy matrix, multipliers and Lyapunov's verdict (3.8) for the two-rotor compass
-    (Koshlyakov 1959) on successive circulations to port."""
-    from gyrodyn.analysis.two_rotor import analyze_two_rotor
-    from gyrodyn.report.text import floquet_table
-    from gyrodyn.units import parse_quantity
+@app.command("models")
+def models_cmd(as_json: JsonFlag = False) -> None:
+    """The built-in periodic models (for chart, floquet) and their parameter spaces: name,
+    unit, default, valid range and its reason, doc and source of every parameter."""
+    from rich.table import Table
 
-    try:
-        if form not in ("simplified", "exact", "full"):
-            raise InputError("--form", f"got {form!r}", "simplified, exact or full")
-        if not (0 < rtol < 1e-3):
-            raise InputError("--rtol", f"got {rtol!r}", "0 < rtol < 1e-3")
-        compass = parse_compass(Pl, s, two_B)
-        lat = parse_quantity(latitude, "angle", "--latitude")
-        v = parse_quantity(speed, "speed", "--speed")
-        T = parse_quantity(circulation_period, "time", "--circulation-period")
-        c0 = parse_quantity(initial_course, "angle", "--initial-course")
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always", GyrodynWarning)
-            result = analyze_two_rotor(
-                compass, lat, v, T, form=form, initial_course_rad=c0, rtol=rtol
-            )
-    except InputError as exc:
-        fail(exc)
-    warn(w.message for w in caught)
-    _emit(result.to_dict(), as_json, floquet_table)
+    from gyrodyn.models.catalog import periodic_models
+
+    described = [m.describe() for m in periodic_models().values()]
+    if as_json:
+        echo_json({"models": described})
+        return
+    console = Console(width=None if sys.stdout.isatty() else 140)
+    for m in described:
+        t = Table(title=f"{m['name']}: {m['title']}")
+        for col in ("option", "meaning", "unit", "default", "valid range"):
+            t.add_column(col)
+        for p in m["parameters"]:
+            t.add_row(p["option"], p["doc"], p["unit"], f"{p['default']:.6g}", p["range"]["text"])
+        for c in m["choices"]:
+            t.add_row(c["option"], c["doc"], "", c["default"], " | ".join(c["values"]))
+        console.print(t)
 
 
 @app.command()
@@ -190,24 +163,34 @@ def reference(
     out: Annotated[
         Path | None, typer.Option("--out", help="Write to this file instead of stdout.")
     ] = None,
+    guide: Annotated[
+        Path | None,
+        typer.Option(help="Also rewrite the generated parameter tables of the guide pages here."),
+    ] = None,
 ) -> None:
-    """Print the CLI reference (every command's help) as Markdown: docs/cli.md."""
-    from gyrodyn.cli.reference import cli_reference
+    """Print the CLI reference (every command's help, every model's parameters) as Markdown:
+    docs/cli.md."""
+    from gyrodyn.cli.reference import cli_reference, update_guide
 
     text = cli_reference(app)
     if out is None:
         typer.echo(text, nl=False)
     else:
         out.write_text(text, encoding="utf-8")
+    if guide is not None:
+        for page in update_guide(guide):
+            Console(stderr=True).print(f"updated {page}")
 
 
 def main() -> None:
     """Console-script entry point."""
     try:
         app()
-    except InputError as exc:  # raised outside a command's own handler
-        Console(stderr=True, soft_wrap=True).print(f"[red]error:[/] {exc}", highlight=False)
-        sys.exit(2)
+    except GyrodynError as exc:  # raised outside a command's own handler
+        Console(stderr=True, soft_wrap=True).print(
+            f"[red]error:[/] {escape(str(exc))}", highlight=False
+        )
+        sys.exit(exc.exit_code)
 
 
 if __name__ == "__main__":

@@ -6,12 +6,14 @@ Every command's ``--help`` page, in command order, as one Markdown document:
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterator
+from pathlib import Path
 
 import typer
 from typer.testing import CliRunner
 
-__all__ = ["cli_reference", "command_paths"]
+__all__ = ["cli_reference", "command_paths", "guide_tables", "update_guide"]
 
 _WIDTH = 100
 
@@ -65,4 +67,48 @@ def cli_reference(app: typer.Typer, prog: str = "gyrodyn") -> str:
             "```",
             "",
         ]
+    parts += [
+        "## Models and their parameters",
+        "",
+        "Generated from each model's parameter space (`gyrodyn models --json`).",
+        "",
+    ]
+    from gyrodyn.models.catalog import periodic_models
+
+    for model in periodic_models().values():
+        parts += [f"### `{model.name}`: {model.title}", "", model.space.markdown_table()]
     return "\n".join(parts)
+
+
+def _block(name: str) -> re.Pattern:
+    return re.compile(
+        rf"(<!-- BEGIN parameters {re.escape(name)} [^>]*-->\n)(.*?)(<!-- END parameters "
+        rf"{re.escape(name)} -->)",
+        flags=re.S,
+    )
+
+
+def guide_tables() -> dict[str, str]:
+    """The parameter table of every built-in model, by model name (Markdown)."""
+    from gyrodyn.models.catalog import periodic_models
+
+    return {name: m.space.markdown_table() for name, m in periodic_models().items()}
+
+
+def update_guide(directory: Path) -> list[Path]:
+    """Rewrite the generated parameter tables of the guide pages under ``directory``.
+
+    A page holds a model's table between ``<!-- BEGIN parameters NAME (generated ...) -->``
+    and ``<!-- END parameters NAME -->``; returns the pages changed.
+    """
+    changed = []
+    tables = guide_tables()
+    for page in sorted(Path(directory).glob("*.md")):
+        text = page.read_text(encoding="utf-8")
+        new = text
+        for name, table in tables.items():
+            new = _block(name).sub(lambda m, t=table: m.group(1) + t + m.group(3), new)
+        if new != text:
+            page.write_text(new, encoding="utf-8")
+            changed.append(page)
+    return changed

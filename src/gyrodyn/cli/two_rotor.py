@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import warnings
 from pathlib import Path
 from typing import Annotated
@@ -20,6 +19,8 @@ from gyrodyn.cli.common import (
     TurnRateOption,
     TwoBOption,
     as_option,
+    check_writable,
+    echo_json,
     fail,
     parse_compass,
     progress_bar,
@@ -28,7 +29,7 @@ from gyrodyn.cli.common import (
     write_histories,
 )
 from gyrodyn.cli.gyroframe import simulate_app
-from gyrodyn.errors import GyrodynWarning, InputError
+from gyrodyn.errors import GyrodynError, GyrodynWarning, InputError
 
 __all__ = ["simulate_two_rotor_cmd"]
 
@@ -79,6 +80,7 @@ def simulate_two_rotor_cmd(
     from gyrodyn.units import parse_quantity
 
     try:
+        check_writable(out, directory=True)  # before the run, not after it
         if fmt not in ("netcdf", "csv", "both"):
             raise InputError("--format", f"got {fmt!r}", "netcdf, csv or both")
         if form not in ("simplified", "exact", "full"):
@@ -111,7 +113,7 @@ def simulate_two_rotor_cmd(
             except InputError as exc:
                 option = names.get(exc.parameter)
                 raise as_option(exc, option) if option else exc from None
-    except InputError as exc:
+    except GyrodynError as exc:
         fail(exc)
     warned = sorted({str(w.message) for w in caught if issubclass(w.category, GyrodynWarning)})
     warn(warned)
@@ -133,7 +135,7 @@ def simulate_two_rotor_cmd(
         "files": files,
     }
     if as_json:
-        typer.echo(json.dumps(summary, indent=2, allow_nan=False))
+        echo_json(summary)
     else:
         con = Console(soft_wrap=True)
         con.print(f"{run.message}; t = {summary['duration_s']:.6g} s ({run.system_name})")

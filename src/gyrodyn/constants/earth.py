@@ -1,4 +1,4 @@
-"""The Earth as the gyro-instruments of the seed papers see it: a sphere that rotates.
+"""The Earth as the gyro-instruments of the three papers see it: a sphere that rotates.
 
 Defaults and their sources
 --------------------------
@@ -14,7 +14,7 @@ gm_m3_s2 = 3.986004418e14 m^3/s^2
     Geocentric gravitational constant GM, IERS Conventions (2010), Table 1.1. The attraction
     GM/R^2 (no centrifugal part) is what acts in an inertial analysis such as Merkin 1961's.
 
-The seed papers use rounded values (Koshlyakov 1959's nu^2 = 0.15376e-5 s^-2 is g/R with
+The papers use rounded values (Koshlyakov 1959's nu^2 = 0.15376e-5 s^-2 is g/R with
 g = 9.81 m/s^2 and R = 6380 km); the reproduction reports what each choice changes instead
 of adopting those values silently.
 """

@@ -5,8 +5,13 @@
 - :mod:`~gyrodyn.models.gyroframe`: the gyroframe / gyro-horizon-compass (Merkin 1961):
   :class:`Gyroframe`, :func:`simulate_gyroframe`.
 - :mod:`~gyrodyn.models.gyroframe_derivation`: its symbolic derivation (SymPy).
+- :mod:`~gyrodyn.models.gyroframe_circulation`: the gyroframe on successive circulations as a
+  periodic model (``GYROFRAME``).
 - :mod:`~gyrodyn.models.gimbal_gyroscope`: the gimbaled gyroscope (Kuzmina 1985):
   :class:`GimbalGyroscope`.
+- :mod:`~gyrodyn.models.periodic_system`: a user's own linear periodic system from a TOML
+  file (:func:`~gyrodyn.models.periodic_system.load_system`).
+- :mod:`~gyrodyn.models.catalog`: the built-in periodic models by command-line name.
 
 The names are imported on first access (PEP 562): importing one model does not import the
 others (the gyrocompass pulls Numba, the derivation SymPy).

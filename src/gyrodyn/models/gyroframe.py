@@ -23,6 +23,7 @@ from scipy.integrate import solve_ivp
 
 from gyrodyn.constants.earth import EARTH, Earth
 from gyrodyn.errors import InputError
+from gyrodyn.fields import Quantity, to_dataset
 from gyrodyn.models._generated import gyroframe as _gen
 from gyrodyn.scenarios.kinematics import gyroframe_trihedron
 from gyrodyn.scenarios.ship import Maneuver
@@ -447,38 +448,6 @@ class GyroframeTrajectory:
 
     def to_xarray(self):
         """The histories as an ``xarray.Dataset`` with units and sources in attrs."""
-        import xarray as xr
-
-        deg = np.degrees(self.state)
-        data = {
-            "alpha": (("t",), deg[:, 0], {"units": "deg", "long_name": "azimuth of the frame"}),
-            "beta": (("t",), deg[:, 1], {"units": "deg", "long_name": "tilt about the node x'"}),
-            "gamma": (("t",), deg[:, 2], {"units": "deg", "long_name": "tilt about the frame y"}),
-            "epsilon": (("t",), deg[:, 3], {"units": "deg", "long_name": "gyro angle from y"}),
-            "epsilon0": (
-                ("t",),
-                np.degrees(self.eps0_rad),
-                {"units": "deg", "long_name": "equilibrium gyro angle, Merkin 1961 (6.1)"},
-            ),
-            "v": (("t",), self.v_m_s, {"units": "m/s", "long_name": "absolute speed (4.3)"}),
-            "v_dot": (("t",), self.v_dot_m_s2, {"units": "m/s^2", "long_name": "dv/dt"}),
-            "omega": (
-                ("t",),
-                self.omega_rad_s,
-                {"units": "rad/s", "long_name": "trihedron rate about the vertical (4.6)"},
-            ),
-            "V": (
-                ("t",),
-                self.first_integral_J,
-                {"units": "J", "long_name": "first integral V = Pi - T0 - R0 (3.2)"},
-            ),
-            # V carries -m v^2/2 (about 1e5 J): its variation is lost in rounding; W is not
-            "W": (
-                ("t",),
-                self.perturbation_energy_J,
-                {"units": "J", "long_name": "perturbation energy W = V - V(equilibrium), (6.4)"},
-            ),
-        }
         attrs = {
             "model": "gyroframe, Merkin 1961 (PMM 25), Fig. 2",
             "H_N_m_s": self.frame.H_N_m_s,
@@ -490,9 +459,33 @@ class GyroframeTrajectory:
             "message": self.message,
             "voyage": self.description,
         }
-        return xr.Dataset(
-            data, coords={"t": ("t", self.t_s, {"units": "s", "long_name": "time"})}, attrs=attrs
-        )
+        return to_dataset(self, _TRAJECTORY_QUANTITIES, coords=_TIME, attrs=attrs)
+
+
+#: The exported quantities of :meth:`GyroframeTrajectory.to_xarray`, declared once (dim t).
+_TRAJECTORY_QUANTITIES = (
+    *(
+        Quantity(name, "deg", long, ("t",), lambda r, k=k: np.degrees(r.state)[:, k])
+        for k, (name, long) in enumerate((
+            ("alpha", "azimuth of the frame"),
+            ("beta", "tilt about the node x'"),
+            ("gamma", "tilt about the frame y"),
+            ("epsilon", "gyro angle from y"),
+        ))
+    ),
+    Quantity("epsilon0", "deg", "equilibrium gyro angle, Merkin 1961 (6.1)", ("t",),
+             lambda r: np.degrees(r.eps0_rad)),
+    Quantity("v", "m/s", "absolute speed (4.3)", ("t",), lambda r: r.v_m_s),
+    Quantity("v_dot", "m/s^2", "dv/dt", ("t",), lambda r: r.v_dot_m_s2),
+    Quantity("omega", "rad/s", "trihedron rate about the vertical (4.6)", ("t",),
+             lambda r: r.omega_rad_s),
+    Quantity("V", "J", "first integral V = Pi - T0 - R0 (3.2)", ("t",),
+             lambda r: r.first_integral_J),
+    # V carries -m v^2/2 (about 1e5 J): its variation is lost in rounding; W is not
+    Quantity("W", "J", "perturbation energy W = V - V(equilibrium), (6.4)", ("t",),
+             lambda r: r.perturbation_energy_J),
+)  # fmt: skip
+_TIME = (Quantity("t", "s", "time", ("t",), lambda r: r.t_s),)
 
 
 def _range_text(values: NDArray) -> str:

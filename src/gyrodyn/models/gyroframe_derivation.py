@@ -24,6 +24,7 @@ from typing import Literal
 
 import sympy as sp
 
+from gyrodyn.errors import InputError
 from gyrodyn.symbolic.codegen import NumericFunction, python_module
 from gyrodyn.symbolic.frames import RotationSequence
 from gyrodyn.symbolic.precession import Gyro, PrecessionEquations, PrecessionSystem, derive
@@ -134,7 +135,7 @@ def gyroframe_system(
     elif spring == "design":
         potential = sp.integrate(design_spring_torque(s), s.eps)
     else:
-        raise ValueError(f"spring must be 'general' or 'design', got {spring!r}")
+        raise InputError("spring", f"got {spring!r}", "general or design")
     if damping:
         for q, qd, d in zip(s.coordinates, s.velocities, s.damping, strict=True):
             forces[q] = forces.get(q, 0) - d * qd

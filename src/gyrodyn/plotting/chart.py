@@ -1,4 +1,5 @@
-"""Stability charts (Koshlyakov 1959's criterion (3.8) over a parameter plane)."""
+"""Stability charts over a parameter plane: Lyapunov's criterion (3.8) of Koshlyakov 1959 for
+reciprocal systems, the general verdict from the multipliers for any other."""
 
 from __future__ import annotations
 
@@ -15,6 +16,11 @@ VERDICT_COLOURS = {
     "UNSTABLE_REAL_NEGATIVE": "#4393c3",
     "UNSTABLE_COMPLEX": "#f4a582",
     "UNDECIDED": "#bababa",
+    # the members of gyrodyn.stability.FloquetVerdict (the general verdict)
+    "ASYMPTOTICALLY_STABLE": "#a6dba0",
+    "NEUTRAL_SIMPLE": "#d9f0d3",
+    "NEUTRAL_KREIN_DEFINITE": "#e7f5e1",
+    "UNSTABLE": "#d6604d",
 }
 _LABELS = {
     "FAILED": "integration failed",
@@ -23,6 +29,10 @@ _LABELS = {
     "UNSTABLE_REAL_NEGATIVE": "unstable, rho = -1 type",
     "UNSTABLE_COMPLEX": "unstable, complex quadruple (Krein)",
     "UNDECIDED": "undecided (on a boundary)",
+    "ASYMPTOTICALLY_STABLE": "asymptotically stable",
+    "NEUTRAL_SIMPLE": "stable (simple multipliers on the circle)",
+    "NEUTRAL_KREIN_DEFINITE": "stable (definite Krein signature)",
+    "UNSTABLE": "unstable",
 }
 
 
@@ -31,7 +41,19 @@ def _uniform(v: np.ndarray) -> bool:
     return d.size > 0 and bool(np.allclose(d, d[0], rtol=1e-9, atol=0))
 
 
-def plot_stability_chart(ds, *, mark: tuple[float, float] | None = None, title: str | None = None):
+def _axis_label(coord) -> str:
+    """``long_name (units)``; a pure number shows no unit."""
+    name, units = coord.attrs.get("long_name", coord.name), str(coord.attrs.get("units", ""))
+    return name if units in ("", "1", "dimensionless") else f"{name} ({units})"
+
+
+def plot_stability_chart(
+    ds,
+    *,
+    mark: tuple[float, float] | None = None,
+    title: str | None = None,
+    overlays=(),
+):
     """Verdict regions, boundary contours of (3.8) and an operating point.
 
     Parameters
@@ -40,6 +62,8 @@ def plot_stability_chart(ds, *, mark: tuple[float, float] | None = None, title: 
         From :func:`gyrodyn.sweep.run_chart`.
     mark : (x, y), optional
         A point to mark, in the axes' display units (e.g. the paper's operating point).
+    overlays : sequence of (label, xs, ys)
+        Curves to draw, in the axes' display units (e.g. a limit stated in the paper).
 
     Returns
     -------
@@ -67,6 +91,8 @@ def plot_stability_chart(ds, *, mark: tuple[float, float] | None = None, title: 
         ax.pcolormesh(x, y, verdict, cmap=cmap, norm=norm, shading="nearest")
     styles = {"margin_krein": "-", "margin_plus_one": "--", "margin_minus_one": ":"}
     for var, ls in styles.items():
+        if var not in ds:  # the margins exist for Lyapunov's criterion only
+            continue
         values = np.ma.masked_invalid(ds[var].values)
         if values.count() and values.min() < 0 < values.max():
             ax.contour(x, y, values, levels=[0.0], colors="k", linewidths=0.8, linestyles=ls)
@@ -76,13 +102,19 @@ def plot_stability_chart(ds, *, mark: tuple[float, float] | None = None, title: 
         for code, n in enumerate(names, start=-1)
         if code in present
     ]
+    for label, xs, ys in overlays:
+        (line,) = ax.plot(xs, ys, color="#762a83", linewidth=1.6, linestyle="-.", label=label)
+        handles.append(line)
     if mark is not None:
         ax.plot(*mark, marker="*", color="k", markersize=12, linestyle="none")
         handles.append(plt.Line2D([], [], marker="*", color="k", linestyle="none",
                                   markersize=10, label="operating point"))  # fmt: skip
     ax.legend(handles=handles, loc="upper right", fontsize="small", framealpha=0.9)
-    ax.set_xlabel(f"{ds['x'].attrs.get('long_name', 'x')} ({ds['x'].attrs.get('units', '')})")
-    ax.set_ylabel(f"{ds['y'].attrs.get('long_name', 'y')} ({ds['y'].attrs.get('units', '')})")
-    ax.set_title(title or f"{ds.attrs.get('model', '')}, form {ds.attrs.get('form', '')}: "
-                 "Lyapunov's criterion (3.8)", fontsize="medium")  # fmt: skip
+    ax.set_xlabel(_axis_label(ds["x"]))
+    ax.set_ylabel(_axis_label(ds["y"]))
+    if title is None:
+        form = f", form {ds.attrs['form']}" if "form" in ds.attrs else ""
+        criterion = ds["verdict"].attrs.get("long_name", "verdict")
+        title = f"{ds.attrs.get('model', '')}{form}: {criterion}"
+    ax.set_title(title, fontsize="medium")
     return fig, ax

@@ -15,7 +15,7 @@ from gyrodyn.report.text import _fmt
 
 __all__ = ["STATEMENTS", "reproduction_page"]
 
-#: The problem each seed paper solves, in two sentences, for the page's readers.
+#: The problem each paper solves, in two sentences, for the page's readers.
 STATEMENTS = {
     "merkin1961": (
         "A gyroframe (gyro-horizon-compass) whose suspension point moves with the ship: the "
@@ -119,7 +119,7 @@ def _section(name: str, result: dict, figures: list) -> str:
             f"<li><b>{escape(eq)}</b>: {escape(text)}</li>"
             for eq, text in result["misprints"].items()
         )
-        parts.append(f"<h3>Seed text</h3><ul>{items}</ul>")
+        parts.append(f"<h3>The printed text</h3><ul>{items}</ul>")
     if isinstance(result.get("discrepancy"), dict) and "explanation" in result["discrepancy"]:
         parts.append(
             "<h3>Printed vs physical parameters</h3>"
@@ -155,7 +155,7 @@ def reproduction_page(results: dict[str, dict], figures: dict[str, list] | None 
         "<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'>"
         "<title>gyrodyn reproduction</title>"
         f"<style>{_STYLE}</style></head><body>"
-        "<h1>gyrodyn: reproduction of the seed papers</h1>"
+        "<h1>gyrodyn: reproduction of Merkin 1961, Koshlyakov 1959 and Kuzmina 1985</h1>"
         f"<p>{passed} of {total} published values reproduced; generated {stamp}.</p>"
         f"<ul>{toc}</ul>\n{body}\n</body></html>\n"
     )

@@ -1,4 +1,4 @@
-"""Reproductions of the seed papers: every published number beside ours, with its check."""
+"""Reproductions of the three papers: every published number beside ours, with its check."""
 
 from gyrodyn.reproduce import koshlyakov1959, kuzmina1985, merkin1961
 from gyrodyn.reproduce.checks import Check

@@ -62,3 +62,20 @@ def compare_digits(
         rel_diff(computed, published),
         note,
     )
+
+
+@dataclass(frozen=True)
+class SectionResult:
+    """What one section of a reproduction returns: its checks, in the order they are reported.
+
+    Each paper module subclasses it once per section of the paper, adding the section's
+    named values as typed fields; the paper's top-level function calls the sections in order
+    and assembles the JSON from their fields (:func:`check_dicts` for the checks).
+    """
+
+    checks: tuple[Check, ...]
+
+
+def check_dicts(*sections: SectionResult) -> list[dict]:
+    """The checks of ``sections``, in order, as JSON-ready dicts."""
+    return [c.to_dict() for s in sections for c in s.checks]

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -29,22 +30,37 @@ from gyrodyn.plotting.gyrocompass import (
     plot_swing_up,
     plot_two_rotor_chart,
 )
-from gyrodyn.reproduce.checks import Check, compare_digits, compare_rel
+from gyrodyn.reproduce.checks import (
+    Check,
+    SectionResult,
+    check_dicts,
+    compare_digits,
+    compare_rel,
+)
 from gyrodyn.reproduce.figures import Figure
 from gyrodyn.scenarios.ship import Maneuver
 from gyrodyn.stability.floquet import monodromy
 from gyrodyn.stability.linear import biquadratic_roots
 from gyrodyn.stability.lyapunov import ReciprocalVerdict, lyapunov_region, reciprocal_invariants
-from gyrodyn.stability.solve import max_amplification, solve_floquet
+from gyrodyn.stability.solve import FloquetSolution, max_amplification, solve_floquet
 
 __all__ = [
     "FIGURES",
     "PUBLISHED",
+    "circulation_forms",
     "compute_multipliers",
     "compute_stability_chart",
     "compute_swing_up",
+    "first_approximation",
+    "integration",
+    "monodromy_structure",
+    "operating_point",
     "paper_ball_system",
+    "physical_parameters",
     "reproduce_koshlyakov1959",
+    "schuler_tuning",
+    "swing_up",
+    "validated",
 ]
 
 CITATION = (
@@ -155,27 +171,89 @@ def _validated_checks(P: dict, A1: float, A2: float, earth: Earth) -> list[Check
     ]
 
 
-def reproduce_koshlyakov1959(earth: Earth = EARTH, rtol: float = 1e-10) -> dict:
-    """Recompute sect. 2-6 of Koshlyakov 1959 and compare with every printed number.
+# --- the sections of the paper, one function each --------------------------------------------
+
+
+@dataclass(frozen=True)
+class OperatingPoint(SectionResult):
+    """Sect. 2 and 4: the high-latitude compass (4.5) from the printed p^2, Omega0^2, nu^2."""
+
+    latitude_rad: float
+    period_s: float
+    omega_rad_s: float
+    compass: HighLatitudeCompass
+    mu: float
+
+
+def operating_point(earth: Earth = EARTH) -> OperatingPoint:
+    """Sect. 2 and 4: the system (4.5) at phi = 80 deg, T = 4 min, built from the printed
+    intermediate quantities p^2, Omega0^2 = (2/pi mu omega)^2 and nu^2 (no checks).
+
+    Parameters
+    ----------
+    earth : Earth
+        Earth constants (its rotation rate u enters (4.5)).
 
     Returns
     -------
-    dict
-        JSON-ready; keys ``p2``, ``Omega0_sq``, ``nu2``, ``m``, ``q``,
-        ``monodromy_first_approx``, ``A1_first_approx``, ``A2_first_approx``, ``monodromy``,
-        ``A1``, ``A2``, ``stable``, ``checks`` (a list of {name, equation, published,
-        computed, ok, ...}) and the supporting studies.
+    OperatingPoint
+        Latitude, circulation period T, circulation rate omega = 2 pi/T, the compass and
+        mu of (4.2).
     """
     P = PUBLISHED
     phi = math.radians(P["latitude_deg"])
     period = P["period_min"] * 60.0
-    omega = 2 * math.pi / period
-    checks: list[Check] = []
-
-    # --- sect. 4 from the paper's own intermediate quantities ---------------------------
     hl = HighLatitudeCompass.from_paper(
         P["p2"], P["Omega0_sq"], P["nu2"], phi, period, earth.rate_rad_s
     )
+    return OperatingPoint(
+        checks=(),
+        latitude_rad=phi,
+        period_s=period,
+        omega_rad_s=2 * math.pi / period,
+        compass=hl,
+        mu=float(hl.mu),
+    )
+
+
+@dataclass(frozen=True)
+class FirstApproximationResult(SectionResult):
+    """Sect. 4, (4.11)-(4.17): the piecewise-constant first approximation."""
+
+    m: float
+    q: float
+    monodromy: np.ndarray
+    A1: float
+    A2: float
+
+
+def first_approximation(
+    op: OperatingPoint, earth: Earth = EARTH, rtol: float = 1e-10
+) -> FirstApproximationResult:
+    """Sect. 4, (4.11)-(4.17): Omega(t) replaced by the square wave +-Omega0.
+
+    Checks m and q of (4.13), the band (4.11) nu^2 < Omega0^2 < p^2, every element of the
+    monodromy matrix (4.16) (the closed form (4.14)-(4.15) also against the matrix
+    exponential and Runge-Kutta integration of the two constant halves), A1, A2 of (4.17)
+    and Lyapunov's criterion (3.8) on them.
+
+    Parameters
+    ----------
+    op : OperatingPoint
+        The system of :func:`operating_point`.
+    earth : Earth
+        Earth constants.
+    rtol : float
+        Relative tolerance of the integration of the halves.
+
+    Returns
+    -------
+    FirstApproximationResult
+        m, q (1/s), the monodromy matrix of (4.16), A1, A2 of (4.17) and the checks.
+    """
+    P = PUBLISHED
+    phi, period, hl = op.latitude_rad, op.period_s, op.compass
+    checks: list[Check] = []
     fa = hl.first_approximation()
     checks.append(
         compare_rel(
@@ -219,7 +297,7 @@ def reproduce_koshlyakov1959(earth: Earth = EARTH, rtol: float = 1e-10) -> dict:
                     float(pub[j, k]),
                     float(M1[j, k]),
                     1e-3,
-                    "issue's requirement; printed 6 digits",
+                    "printed 6 digits, computed by hand from constants printed to 4-5 digits",
                 )
             )
     # second and third methods for (4.16): matrix exponential (Pade) and numerical integration
@@ -273,8 +351,43 @@ def reproduce_koshlyakov1959(earth: Earth = EARTH, rtol: float = 1e-10) -> dict:
             "exact inequalities",
         )
     )
+    return FirstApproximationResult(
+        checks=tuple(checks), m=float(fa.m), q=float(fa.q), monodromy=M1, A1=A1f, A2=A2f
+    )
 
-    # --- integration of (4.5) over one period (the paper's "Strela" run) ------------------
+
+@dataclass(frozen=True)
+class IntegrationResult(SectionResult):
+    """Sect. 3-4, (4.18): the monodromy of (4.5) by integration over one period."""
+
+    solution: FloquetSolution
+    A1: float
+    A2: float
+    stable: bool
+
+
+def integration(op: OperatingPoint, rtol: float = 1e-10) -> IntegrationResult:
+    """Sect. 3-4, (4.18): the paper's "Strela" integration of (4.5) over one circulation.
+
+    Checks A1, A2 of the characteristic equation of the monodromy matrix against (4.18) to
+    the printed digits, Lyapunov's criterion (3.8) with the integration error as margin, and
+    gyrodyn's engine against SciPy's DOP853.
+
+    Parameters
+    ----------
+    op : OperatingPoint
+        The system of :func:`operating_point`.
+    rtol : float
+        Relative tolerance of the integration.
+
+    Returns
+    -------
+    IntegrationResult
+        The Floquet solution, A1, A2, the verdict of (3.8) and the checks.
+    """
+    P = PUBLISHED
+    hl = op.compass
+    checks: list[Check] = []
     sol = solve_floquet(hl.system(), rtol=rtol)
     A1, A2 = float(sol.A1), float(sol.A2)
     checks.append(compare_digits("A1 by integrating (4.5)", "(4.18)", P["eq_4_18"][0], A1, 3))
@@ -289,7 +402,7 @@ def reproduce_koshlyakov1959(earth: Earth = EARTH, rtol: float = 1e-10) -> dict:
             "(3.8) with the integration error as margin",
         )
     )
-    M_ref = _scipy_monodromy(hl.matrix, period)
+    M_ref = _scipy_monodromy(hl.matrix, op.period_s)
     A1r, A2r = (float(a) for a in reciprocal_invariants(M_ref))
     d_inv = max(abs(A1 - A1r), abs(A2 - A2r))
     checks.append(
@@ -303,7 +416,62 @@ def reproduce_koshlyakov1959(earth: Earth = EARTH, rtol: float = 1e-10) -> dict:
             d_inv,
         )
     )
-    checks.extend(_validated_checks(P, A1, A2, earth))
+    return IntegrationResult(
+        checks=tuple(checks), solution=sol, A1=A1, A2=A2, stable=bool(sol.stable)
+    )
+
+
+@dataclass(frozen=True)
+class ValidatedResult(SectionResult):
+    """(3.8), (4.18) in ball arithmetic."""
+
+
+def validated(integ: IntegrationResult, earth: Earth = EARTH) -> ValidatedResult:
+    """(3.8) and (4.18) proved: a guaranteed enclosure of the monodromy of (4.5) with the
+    printed p^2, Omega0^2, nu^2 (:func:`paper_ball_system`), stability certified by (3.8),
+    and the printed (4.18) and the engine's A1, A2 inside it.
+
+    Parameters
+    ----------
+    integ : IntegrationResult
+        The float integration of :func:`integration`.
+    earth : Earth
+        Earth constants.
+
+    Returns
+    -------
+    ValidatedResult
+        The two checks.
+    """
+    return ValidatedResult(checks=tuple(_validated_checks(PUBLISHED, integ.A1, integ.A2, earth)))
+
+
+@dataclass(frozen=True)
+class StructureResult(SectionResult):
+    """Sect. 3: the structure of the monodromy matrix (Liouville, reciprocity, symplecticity)."""
+
+    liouville_residual: float
+    reciprocity_residual: float
+    symplecticity_residual: float
+    multiplier_pairing: float
+
+
+def monodromy_structure(integ: IntegrationResult) -> StructureResult:
+    """Sect. 3, (3.8) ff.: det M = 1 (Liouville, tr A = 0 in (4.5)), the reciprocal
+    characteristic equation, M^T J M = J and the multipliers in pairs rho, 1/rho.
+
+    Parameters
+    ----------
+    integ : IntegrationResult
+        The integration of :func:`integration`.
+
+    Returns
+    -------
+    StructureResult
+        The residuals and their checks.
+    """
+    sol = integ.solution
+    checks: list[Check] = []
     liou = float(sol.monodromy.liouville_residual)
     checks.append(
         Check(
@@ -353,8 +521,95 @@ def reproduce_koshlyakov1959(earth: Earth = EARTH, rtol: float = 1e-10) -> dict:
             pair,
         )
     )
+    return StructureResult(
+        checks=tuple(checks),
+        liouville_residual=liou,
+        reciprocity_residual=rec,
+        symplecticity_residual=symp,
+        multiplier_pairing=pair,
+    )
 
-    # --- the paper's parameters in physical units ----------------------------------------
+
+@dataclass(frozen=True)
+class PhysicalParameters(SectionResult):
+    """Sect. 2 and 4: the printed Pl, s, 2B, speed in physical units, against p^2, Omega0^2,
+    nu^2."""
+
+    compass: TwoRotorGyrocompass
+    speed_m_s: float
+    north: Maneuver
+    p2: float
+    Omega0_sq: float
+    nu2: float
+    implied_2B_N_m_s: float
+    implied_mu: float
+    implied_speed_m_s: float
+
+    def physical_parameters(self) -> dict:
+        """The JSON block ``physical_parameters``."""
+        compass = self.compass
+        return {
+            "Pl_N_m": compass.pendulous_moment_N_m,
+            "s_N_m": compass.spring_stiffness_N_m,
+            "2B_N_m_s": compass.spin_momentum_N_m_s,
+            "speed_m_s": self.speed_m_s,
+            "tuning_ratio_2Bg_over_PlRu": float(compass.tuning_ratio),
+        }
+
+    def discrepancy(self) -> dict:
+        """The JSON block ``discrepancy``: why the physical values differ from the printed."""
+        P = PUBLISHED
+        p2_phys, Om2_phys, nu2_phys = self.p2, self.Omega0_sq, self.nu2
+        implied_2B, implied_mu = self.implied_2B_N_m_s, self.implied_mu
+        implied_speed = self.implied_speed_m_s
+        return {
+            "p2_physical": p2_phys,
+            "Omega0_sq_physical": Om2_phys,
+            "nu2_physical": nu2_phys,
+            "p2_rel_diff": p2_phys / P["p2"] - 1,
+            "Omega0_sq_rel_diff": Om2_phys / P["Omega0_sq"] - 1,
+            "nu2_rel_diff": nu2_phys / P["nu2"] - 1,
+            "nu2_with_g_9.81_R_6380km": 9.81 / 6.38e6,
+            "implied_2B_gf_cm_s": implied_2B / GRAM_FORCE_CM_N_M,
+            "implied_speed_kn": implied_speed / KNOT_M_S,
+            "implied_mu": implied_mu,
+            "explanation": (
+                "nu^2: the paper's 0.15376e-5 is g/R with g = 9.81 m/s^2 and R = 6380 km "
+                f"(= {9.81 / 6.38e6:.5e}); ours uses standard gravity and the mean radius. "
+                f"p^2: Pl s/(2B sin phi)^2 with the printed Pl, s, 2B gives {p2_phys:.5e}, "
+                f"{100 * (p2_phys / P['p2'] - 1):+.2f}% off the printed 2.0300e-5; since sin^2(eps0) <= 1 "
+                "no choice of Earth constants closes the gap, which needs 2B = "
+                f"{implied_2B / GRAM_FORCE_CM_N_M:.4g} g cm s instead of the printed 21e4 "
+                "(a misprint of '21.5', or a different s): the printed matrix (4.16) is "
+                "reproduced from the printed p^2, so the paper computed with p^2 = 2.0300e-5. "
+                f"Omega0^2: (2/pi mu omega)^2 at 30 kn gives {Om2_phys:.5e} "
+                f"({100 * (Om2_phys / P['Omega0_sq'] - 1):+.2f}%); the printed value implies "
+                f"mu = {implied_mu:.5f}, a speed of {implied_speed / KNOT_M_S:.2f} kn with our R u cos(phi): "
+                "within the rounding of R, u, cos 80 deg and the knot of a 1959 hand computation."
+            ),
+        }
+
+
+def physical_parameters(op: OperatingPoint, earth: Earth = EARTH) -> PhysicalParameters:
+    """Sect. 2 and 4: p^2 = Pl s/(2B sin phi)^2, Omega0^2 = (2/pi mu omega)^2 and nu^2 = g/R
+    (2.4) recomputed from the printed Pl, s, 2B and 30 kn, and the 2B, mu and speed that the
+    printed p^2 and Omega0^2 imply.
+
+    Parameters
+    ----------
+    op : OperatingPoint
+        The operating point of :func:`operating_point`.
+    earth : Earth
+        Earth constants (today's g, R, u).
+
+    Returns
+    -------
+    PhysicalParameters
+        The compass, the circulation started North, the physical p^2, Omega0^2, nu^2, the
+        implied values and the two checks of nu^2.
+    """
+    P = PUBLISHED
+    phi, period, omega = op.latitude_rad, op.period_s, op.omega_rad_s
     compass = TwoRotorGyrocompass(
         P["Pl_gf_cm"] * GRAM_FORCE_CM_N_M,
         P["s_gf_cm"] * GRAM_FORCE_CM_N_M,
@@ -370,33 +625,7 @@ def reproduce_koshlyakov1959(earth: Earth = EARTH, rtol: float = 1e-10) -> dict:
     )
     implied_mu = math.pi / 2 * math.sqrt(P["Omega0_sq"]) / omega
     implied_speed = implied_mu * earth.equatorial_speed_m_s * math.cos(phi)
-    discrepancy = {
-        "p2_physical": p2_phys,
-        "Omega0_sq_physical": Om2_phys,
-        "nu2_physical": nu2_phys,
-        "p2_rel_diff": p2_phys / P["p2"] - 1,
-        "Omega0_sq_rel_diff": Om2_phys / P["Omega0_sq"] - 1,
-        "nu2_rel_diff": nu2_phys / P["nu2"] - 1,
-        "nu2_with_g_9.81_R_6380km": 9.81 / 6.38e6,
-        "implied_2B_gf_cm_s": implied_2B / GRAM_FORCE_CM_N_M,
-        "implied_speed_kn": implied_speed / KNOT_M_S,
-        "implied_mu": implied_mu,
-        "explanation": (
-            "nu^2: the paper's 0.15376e-5 is g/R with g = 9.81 m/s^2 and R = 6380 km "
-            f"(= {9.81 / 6.38e6:.5e}); ours uses standard gravity and the mean radius. "
-            f"p^2: Pl s/(2B sin phi)^2 with the printed Pl, s, 2B gives {p2_phys:.5e}, "
-            f"{100 * (p2_phys / P['p2'] - 1):+.2f}% off the printed 2.0300e-5; since sin^2(eps0) <= 1 "
-            "no choice of Earth constants closes the gap, which needs 2B = "
-            f"{implied_2B / GRAM_FORCE_CM_N_M:.4g} g cm s instead of the printed 21e4 "
-            "(a print/OCR slip of '21.5' or a different s): the printed matrix (4.16) is "
-            "reproduced from the printed p^2, so the paper computed with p^2 = 2.0300e-5. "
-            f"Omega0^2: (2/pi mu omega)^2 at 30 kn gives {Om2_phys:.5e} "
-            f"({100 * (Om2_phys / P['Omega0_sq'] - 1):+.2f}%); the printed value implies "
-            f"mu = {implied_mu:.5f}, a speed of {implied_speed / KNOT_M_S:.2f} kn with our R u cos(phi): "
-            "within the rounding of R, u, cos 80 deg and the knot of a 1959 hand computation."
-        ),
-    }
-    checks.append(
+    checks = (
         compare_rel(
             "nu^2 = g/R",
             "(2.4), sect. 4",
@@ -405,9 +634,7 @@ def reproduce_koshlyakov1959(earth: Earth = EARTH, rtol: float = 1e-10) -> dict:
             5e-3,
             "differences of g, R between 1959 and today",
             "see discrepancy",
-        )
-    )
-    checks.append(
+        ),
         compare_rel(
             "nu^2 = g/R with g = 9.81 m/s^2, R = 6380 km",
             "sect. 4",
@@ -415,10 +642,54 @@ def reproduce_koshlyakov1959(earth: Earth = EARTH, rtol: float = 1e-10) -> dict:
             9.81 / 6.38e6,
             5e-5,
             "5 printed digits: confirms the paper's constants",
-        )
+        ),
+    )
+    return PhysicalParameters(
+        checks=checks,
+        compass=compass,
+        speed_m_s=speed,
+        north=north,
+        p2=p2_phys,
+        Omega0_sq=Om2_phys,
+        nu2=nu2_phys,
+        implied_2B_N_m_s=implied_2B,
+        implied_mu=implied_mu,
+        implied_speed_m_s=implied_speed,
     )
 
-    # --- circulation started East vs North; exact vs simplified ----------------------------
+
+@dataclass(frozen=True)
+class CirculationForms(SectionResult):
+    """Sect. 3-4: the circulation started East (3.1) vs North (4.1); exact vs simplified."""
+
+    truncation: tuple[dict, ...]
+
+
+def circulation_forms(
+    op: OperatingPoint, phys: PhysicalParameters, earth: Earth = EARTH, rtol: float = 1e-10
+) -> CirculationForms:
+    """Sect. 3-4: the physical compass on the circulation started East, (3.1), (3.4)-(3.5),
+    and North, (4.1)-(4.2) (a time shift of T/4: similar monodromy matrices), and the
+    simplified, exact and full forms of the equations at 70, 75 and 80 deg.
+
+    Parameters
+    ----------
+    op : OperatingPoint
+        The operating point of :func:`operating_point`.
+    phys : PhysicalParameters
+        The physical compass of :func:`physical_parameters`.
+    earth : Earth
+        Earth constants.
+    rtol : float
+        Relative tolerance of the integrations.
+
+    Returns
+    -------
+    CirculationForms
+        One row per latitude (the JSON block ``truncation_mu``) and the East/North check.
+    """
+    phi, period = op.latitude_rad, op.period_s
+    compass, north, speed = phys.compass, phys.north, phys.speed_m_s
     with warnings.catch_warnings():
         warnings.simplefilter(
             "ignore"
@@ -427,16 +698,14 @@ def reproduce_koshlyakov1959(earth: Earth = EARTH, rtol: float = 1e-10) -> dict:
         s_n = solve_floquet(two_rotor_system(compass, north, "exact"), rtol=rtol)
         s_e = solve_floquet(two_rotor_system(compass, east, "exact"), rtol=rtol)
         d_ne = float(max(abs(s_n.A1 - s_e.A1), abs(s_n.A2 - s_e.A2)))
-        checks.append(
-            Check(
-                "A1, A2: circulation started East (3.1) vs North (sect. 4)",
-                "(3.4)/(3.5) vs (4.1)/(4.2)",
-                None,
-                d_ne,
-                d_ne < 1e-8,
-                "abs <= 1e-8 (a time shift of T/4: M is similar)",
-                d_ne,
-            )
+        check = Check(
+            "A1, A2: circulation started East (3.1) vs North (sect. 4)",
+            "(3.4)/(3.5) vs (4.1)/(4.2)",
+            None,
+            d_ne,
+            d_ne < 1e-8,
+            "abs <= 1e-8 (a time shift of T/4: M is similar)",
+            d_ne,
         )
         lat_deg = np.array([70.0, 75.0, 80.0])
         circ = Maneuver.circulation(np.radians(lat_deg), speed, period, 0.0, "port", earth)
@@ -445,7 +714,7 @@ def reproduce_koshlyakov1959(earth: Earth = EARTH, rtol: float = 1e-10) -> dict:
             for f in ("simplified", "exact", "full")
         }
     hl_lat = HighLatitudeCompass.from_physical(compass, circ)
-    truncation = [
+    truncation = tuple(
         {
             "latitude_deg": float(lat_deg[i]),
             "mu": float(hl_lat.mu[i]),
@@ -456,24 +725,127 @@ def reproduce_koshlyakov1959(earth: Earth = EARTH, rtol: float = 1e-10) -> dict:
             **{f"stable_{f}": bool(s.stable[i]) for f, s in forms.items()},
         }
         for i in range(3)
-    ]
+    )
+    return CirculationForms(checks=(check,), truncation=truncation)
 
-    # --- sect. 5: swing-up over half a circulation -----------------------------------------
+
+@dataclass(frozen=True)
+class SwingUp(SectionResult):
+    """Sect. 5: the swing-up over half a circulation."""
+
+    interval_s: float
+    max_amplification_energy_norm: float
+    at_t_s: float
+    first_approximation_exp_m_t: float
+
+    def growth(self) -> dict:
+        """The JSON block ``half_circulation_growth``."""
+        return {
+            "interval_s": self.interval_s,
+            "max_amplification_energy_norm": self.max_amplification_energy_norm,
+            "at_t_s": self.at_t_s,
+            "first_approximation_exp_m_t": self.first_approximation_exp_m_t,
+            "note": (
+                "largest ||x(t)||_W/||x(0)||_W over 0 <= t <= pi/omega and over all initial "
+                "states, in the norm W of energy_weights (conserved by the free oscillations, "
+                "and by the whole motion when p = nu); exp(m pi/omega) is the hyperbolic growth "
+                "of the first approximation (4.14)"
+            ),
+        }
+
+
+def swing_up(op: OperatingPoint, fa: FirstApproximationResult, rtol: float = 1e-10) -> SwingUp:
+    """Sect. 5: the largest amplification of (4.5) over half a circulation, 0 <= t <= pi/omega,
+    in the energy norm, beside exp(m pi/omega) of the first approximation (4.14) (no checks).
+
+    Parameters
+    ----------
+    op : OperatingPoint
+        The operating point of :func:`operating_point`.
+    fa : FirstApproximationResult
+        The first approximation of :func:`first_approximation` (its m).
+    rtol : float
+        Relative tolerance of the integration.
+
+    Returns
+    -------
+    SwingUp
+        The amplification, when it is reached, and exp(m pi/omega).
+    """
+    hl, period = op.compass, op.period_s
     amp, t_amp = max_amplification(hl.system(), period / 2, weights=hl.energy_weights(), rtol=rtol)
-    growth = {
-        "interval_s": period / 2,
-        "max_amplification_energy_norm": float(amp),
-        "at_t_s": float(t_amp),
-        "first_approximation_exp_m_t": math.exp(float(fa.m) * period / 2),
-        "note": (
-            "largest ||x(t)||_W/||x(0)||_W over 0 <= t <= pi/omega and over all initial states, in "
-            "the norm W of energy_weights (conserved by the free oscillations, and by the whole "
-            "motion when p = nu); exp(m pi/omega) is the hyperbolic growth of the first "
-            "approximation (4.14)"
-        ),
-    }
+    return SwingUp(
+        checks=(),
+        interval_s=period / 2,
+        max_amplification_energy_norm=float(amp),
+        at_t_s=float(t_amp),
+        first_approximation_exp_m_t=math.exp(fa.m * period / 2),
+    )
 
-    # --- sect. 6: the remedy p = nu ---------------------------------------------------------
+
+@dataclass(frozen=True)
+class SchulerTuning(SectionResult):
+    """Sect. 6: the remedy p = nu (the Schuler-tuned spring)."""
+
+    verdict_3_8: str
+    krein_margin: float
+    bounded: bool
+    max_amplification_10_periods: float
+    s_N_m: float
+    p2: float
+    nu2: float
+    max_real_root_over_Omega0: float
+    A1: float
+    A2: float
+    half_circulation_amplification: float
+
+    def remedy(self) -> dict:
+        """The JSON block ``remedy_p_equals_nu``."""
+        return {
+            "verdict_3_8": self.verdict_3_8,
+            "krein_margin_A1sq_minus_4A2_plus_8": self.krein_margin,
+            "bounded": self.bounded,
+            "note": (
+                "at p = nu the multipliers are double (A1^2 = 4(A2 - 2), the boundary of (3.8), "
+                "so (3.8) cannot decide), but the quadratic form ||W x||^2 is conserved for every "
+                "Omega(t): the motion is bounded and there is no swing-up, as sect. 6 states"
+            ),
+            "max_amplification_10_periods": self.max_amplification_10_periods,
+            "s_gf_cm": self.s_N_m / GRAM_FORCE_CM_N_M,
+            "s_N_m": self.s_N_m,
+            "p2": self.p2,
+            "nu2": self.nu2,
+            "max_real_root_over_Omega0": self.max_real_root_over_Omega0,
+            "A1": self.A1,
+            "A2": self.A2,
+            "half_circulation_amplification": self.half_circulation_amplification,
+        }
+
+
+def schuler_tuning(
+    op: OperatingPoint, phys: PhysicalParameters, rtol: float = 1e-10
+) -> SchulerTuning:
+    """Sect. 6: the spring s tuned so that p = nu. No root of the constant-coefficient
+    characteristic equation (4.10) leaves the imaginary axis for any Omega0, and the energy
+    norm is conserved over 10 circulations (bounded motion, no swing-up).
+
+    Parameters
+    ----------
+    op : OperatingPoint
+        The operating point of :func:`operating_point`.
+    phys : PhysicalParameters
+        The physical compass of :func:`physical_parameters`.
+    rtol : float
+        Relative tolerance of the integrations.
+
+    Returns
+    -------
+    SchulerTuning
+        The tuned stiffness, p^2, the verdict of (3.8), the amplifications and the checks.
+    """
+    P = PUBLISHED
+    phi, period = op.latitude_rad, op.period_s
+    compass, nu2_phys = phys.compass, phys.nu2
     s_tuned = float(compass.schuler_tuned_stiffness(phi))
     tuned = compass.with_stiffness(s_tuned)
     p2_tuned = float(tuned.p2(math.sin(phi) ** 2))
@@ -481,12 +853,12 @@ def reproduce_koshlyakov1959(earth: Earth = EARTH, rtol: float = 1e-10) -> dict:
     b, c = characteristic_coefficients_constant(p2_tuned, nu2_phys, Om2_grid)
     roots = biquadratic_roots(b, c)
     max_real = float(np.max(np.abs(roots.real)))
-    hl_tuned = HighLatitudeCompass.from_physical(tuned, north)
+    hl_tuned = HighLatitudeCompass.from_physical(tuned, phys.north)
     sol_tuned = solve_floquet(hl_tuned.system(), rtol=rtol)
     amp_tuned, _ = max_amplification(
         hl_tuned.system(), period / 2, weights=hl_tuned.energy_weights(), rtol=rtol
     )
-    checks.append(
+    checks = [
         Check(
             "p = nu: no positive root of (4.10) for any Omega0",
             "sect. 6, (4.10)",
@@ -496,7 +868,7 @@ def reproduce_koshlyakov1959(earth: Earth = EARTH, rtol: float = 1e-10) -> dict:
             "max |Re lambda| <= 1e-9 p over 0 <= Omega0^2 <= 4 x printed",
             max_real,
         )
-    )
+    ]
     amp_long, _ = max_amplification(
         hl_tuned.system(), 10 * period, weights=hl_tuned.energy_weights(), samples=2400, rtol=rtol
     )
@@ -511,26 +883,57 @@ def reproduce_koshlyakov1959(earth: Earth = EARTH, rtol: float = 1e-10) -> dict:
             abs(float(amp_long) - 1),
         )
     )
-    remedy = {
-        "verdict_3_8": sol_tuned.verdicts().item().name,
-        "krein_margin_A1sq_minus_4A2_plus_8": float(sol_tuned.A1**2 - 4 * (sol_tuned.A2 - 2)),
-        "bounded": bool(abs(float(amp_long) - 1) < 1e-8),
-        "note": (
-            "at p = nu the multipliers are double (A1^2 = 4(A2 - 2), the boundary of (3.8), so (3.8) "
-            "cannot decide), but the quadratic form ||W x||^2 is conserved for every Omega(t): the "
-            "motion is bounded and there is no swing-up, as sect. 6 states"
-        ),
-        "max_amplification_10_periods": float(amp_long),
-        "s_gf_cm": s_tuned / GRAM_FORCE_CM_N_M,
-        "s_N_m": s_tuned,
-        "p2": p2_tuned,
-        "nu2": nu2_phys,
-        "max_real_root_over_Omega0": max_real,
-        "A1": float(sol_tuned.A1),
-        "A2": float(sol_tuned.A2),
-        "half_circulation_amplification": float(amp_tuned),
-    }
+    return SchulerTuning(
+        checks=tuple(checks),
+        verdict_3_8=sol_tuned.verdicts().item().name,
+        krein_margin=float(sol_tuned.A1**2 - 4 * (sol_tuned.A2 - 2)),
+        bounded=bool(abs(float(amp_long) - 1) < 1e-8),
+        max_amplification_10_periods=float(amp_long),
+        s_N_m=s_tuned,
+        p2=p2_tuned,
+        nu2=nu2_phys,
+        max_real_root_over_Omega0=max_real,
+        A1=float(sol_tuned.A1),
+        A2=float(sol_tuned.A2),
+        half_circulation_amplification=float(amp_tuned),
+    )
 
+
+def reproduce_koshlyakov1959(earth: Earth = EARTH, rtol: float = 1e-10) -> dict:
+    """Recompute sect. 2-6 of Koshlyakov 1959 and compare with every printed number.
+
+    Calls the sections in order: :func:`operating_point` (sect. 2, 4), :func:`first_approximation`
+    (sect. 4, (4.11)-(4.17)), :func:`integration` (sect. 3-4, (4.18)), :func:`validated`
+    ((3.8), (4.18) in ball arithmetic), :func:`monodromy_structure` (sect. 3),
+    :func:`physical_parameters` (sect. 2, 4, (2.4)), :func:`circulation_forms` (sect. 3-4,
+    (3.1)-(3.5), (4.1)-(4.2)), :func:`swing_up` (sect. 5) and :func:`schuler_tuning` (sect. 6).
+
+    Parameters
+    ----------
+    earth : Earth
+        Earth constants.
+    rtol : float
+        Relative tolerance of the integrations.
+
+    Returns
+    -------
+    dict
+        JSON-ready; keys ``p2``, ``Omega0_sq``, ``nu2``, ``m``, ``q``,
+        ``monodromy_first_approx``, ``A1_first_approx``, ``A2_first_approx``, ``monodromy``,
+        ``A1``, ``A2``, ``stable``, ``checks`` (a list of {name, equation, published,
+        computed, ok, ...}) and the supporting studies.
+    """
+    P = PUBLISHED
+    op = operating_point(earth)
+    fa = first_approximation(op, earth, rtol)
+    integ = integration(op, rtol)
+    proved = validated(integ, earth)
+    structure = monodromy_structure(integ)
+    phys = physical_parameters(op, earth)
+    forms = circulation_forms(op, phys, earth, rtol)
+    growth = swing_up(op, fa, rtol)
+    remedy = schuler_tuning(op, phys, rtol)
+    sol = integ.solution
     return {
         "paper": "koshlyakov1959",
         "citation": CITATION,
@@ -540,34 +943,28 @@ def reproduce_koshlyakov1959(earth: Earth = EARTH, rtol: float = 1e-10) -> dict:
             "gravity_m_s2": earth.gravity_m_s2,
         },
         "latitude_deg": P["latitude_deg"],
-        "circulation_period_s": period,
+        "circulation_period_s": op.period_s,
         "p2": P["p2"],
         "Omega0_sq": P["Omega0_sq"],
         "nu2": P["nu2"],
-        "mu": float(hl.mu),
-        "omega": omega,
-        "m": float(fa.m),
-        "q": float(fa.q),
-        "monodromy_first_approx": M1.tolist(),
-        "A1_first_approx": A1f,
-        "A2_first_approx": A2f,
+        "mu": op.mu,
+        "omega": op.omega_rad_s,
+        "m": fa.m,
+        "q": fa.q,
+        "monodromy_first_approx": fa.monodromy.tolist(),
+        "A1_first_approx": fa.A1,
+        "A2_first_approx": fa.A2,
         "monodromy": sol.monodromy.matrix.tolist(),
-        "A1": A1,
-        "A2": A2,
-        "stable": bool(sol.stable),
+        "A1": integ.A1,
+        "A2": integ.A2,
+        "stable": integ.stable,
         "multipliers": [[float(r.real), float(r.imag)] for r in sol.multipliers],
-        "physical_parameters": {
-            "Pl_N_m": compass.pendulous_moment_N_m,
-            "s_N_m": compass.spring_stiffness_N_m,
-            "2B_N_m_s": compass.spin_momentum_N_m_s,
-            "speed_m_s": speed,
-            "tuning_ratio_2Bg_over_PlRu": float(compass.tuning_ratio),
-        },
-        "discrepancy": discrepancy,
-        "truncation_mu": truncation,
-        "half_circulation_growth": growth,
-        "remedy_p_equals_nu": remedy,
-        "checks": [ch.to_dict() for ch in checks],
+        "physical_parameters": phys.physical_parameters(),
+        "discrepancy": phys.discrepancy(),
+        "truncation_mu": list(forms.truncation),
+        "half_circulation_growth": growth.growth(),
+        "remedy_p_equals_nu": remedy.remedy(),
+        "checks": check_dicts(fa, integ, proved, structure, phys, forms, growth, remedy),
     }
 
 
@@ -712,14 +1109,18 @@ def compute_stability_chart(rtol: float = 1e-10):
     """
     import tempfile
 
-    from gyrodyn.sweep.chart import TwoRotorChart, run_chart
+    from gyrodyn.models.two_rotor_gyrocompass.space import TWO_ROTOR
+    from gyrodyn.sweep.chart import Chart, run_chart
     from gyrodyn.sweep.grid import Axis
 
-    chart = TwoRotorChart(
-        Axis.parse("speed=0kn:40kn:101"),
-        Axis.parse("circulation-period=1min:30min:117"),
+    SPACE = TWO_ROTOR.space
+
+    chart = Chart(
+        TWO_ROTOR,
+        Axis.parse("speed=0kn:40kn:101", SPACE),
+        Axis.parse("circulation-period=1min:30min:117", SPACE),
         {},
-        form="simplified",
+        choices={"form": "simplified"},
         rtol=rtol,
         chunk_size=1 << 14,  # the whole chart in one batch
     )

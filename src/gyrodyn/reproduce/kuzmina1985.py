@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import copy
 import math
+from dataclasses import dataclass
 from functools import cache
 
 import numpy as np
@@ -19,15 +20,26 @@ from gyrodyn.analysis.gimbal_drift import GimbalDrift, analyze_gimbal_drift
 from gyrodyn.bounds.aposteriori import remainder_bound
 from gyrodyn.bounds.successive import successive_approximations
 from gyrodyn.models.gimbal_gyroscope import GimbalGyroscope
-from gyrodyn.reproduce.checks import Check, compare_digits, compare_rel
+from gyrodyn.reproduce.checks import (
+    Check,
+    SectionResult,
+    check_dicts,
+    compare_digits,
+    compare_rel,
+)
 
 __all__ = [
     "FIGURES",
     "PUBLISHED",
     "alpha_approximations_dataset",
     "bound_band_dataset",
+    "drift_enclosure",
     "drift_rates_dataset",
+    "exact_motion",
+    "first_approximation_period",
+    "magnus_drift",
     "reproduce_kuzmina1985",
+    "second_approximation",
 ]
 
 CITATION = (
@@ -73,7 +85,7 @@ def _analysis() -> GimbalDrift:
 
 
 def _validated_checks(gyro, beta0: float, r, plo: float, phi: float) -> list[Check]:
-    """(3.2) against a guaranteed enclosure of the validated Taylor integrator (issue 7)."""
+    """(3.2) against a guaranteed enclosure of the validated Taylor integrator."""
     from flint import arb
 
     from gyrodyn.analysis.gimbal_validated import validated_gimbal_drift
@@ -106,32 +118,81 @@ def _validated_checks(gyro, beta0: float, r, plo: float, phi: float) -> list[Che
     ]
 
 
-@cache
-def _default() -> dict:
+# --- the sections of the paper, one function each --------------------------------------------
+
+
+@dataclass(frozen=True)
+class PeriodResult(SectionResult):
+    """Sect. 3: the period T of the first approximation."""
+
+    T_s: float
+    T_coefficient_s: float
+
+
+def first_approximation_period(r: GimbalDrift) -> PeriodResult:
+    """Sect. 3: T = 2 pi sqrt(I B0)/(H |cos beta0|) of the first approximation, against the
+    printed T |cos beta0| = 5.130e-3 s.
+
+    Parameters
+    ----------
+    r : GimbalDrift
+        The analysis at the example (:func:`_analysis`).
+
+    Returns
+    -------
+    PeriodResult
+        T (s), T |cos beta0| (s) and the check.
+    """
     P = PUBLISHED
-    gyro = GimbalGyroscope.kuzmina1985()
-    beta0 = math.radians(P["beta0_deg"])
-    r = _analysis()
-    out = r.to_dict()
-    cos_b = abs(math.cos(beta0))
-    checks: list[Check] = []
-    checks.append(
-        compare_digits(
-            "period of the first approximation, T |cos beta0|",
-            "sect. 3",
-            P["T_coefficient_s"],
-            r.T * cos_b,
-            6,
-            "T = 2 pi sqrt(I B0)/(H |cos beta0|)",
-        )
+    cos_b = abs(math.cos(math.radians(P["beta0_deg"])))
+    check = compare_digits(
+        "period of the first approximation, T |cos beta0|",
+        "sect. 3",
+        P["T_coefficient_s"],
+        r.T * cos_b,
+        6,
+        "T = 2 pi sqrt(I B0)/(H |cos beta0|)",
     )
+    return PeriodResult(checks=(check,), T_s=r.T, T_coefficient_s=r.T * cos_b)
+
+
+@dataclass(frozen=True)
+class DriftEnclosure(SectionResult):
+    """Sect. 2-3, (2.7)-(2.8), (3.1)-(3.2): the rigorous enclosure of the drift over T."""
+
+    bound: tuple[float, float]
+    published: tuple[float, float]
+    drift_over_T: float
+
+
+def drift_enclosure(gyro: GimbalGyroscope, r: GimbalDrift, bound_terms: dict) -> DriftEnclosure:
+    """Sect. 2-3, (2.7)-(2.8), (3.1)-(3.2): the conditions (3.1) at the example, our
+    enclosure of (alpha(T) - alpha0)/T containing the exact value, the validated (interval
+    Taylor) enclosure inside both, and the width against the published [-0.204, 0.076] 1/s.
+
+    Parameters
+    ----------
+    gyro : GimbalGyroscope
+        The gyroscope of the example.
+    r : GimbalDrift
+        The analysis at the example (:func:`_analysis`).
+    bound_terms : dict
+        The terms a, b, c of (2.7) (``bound_terms`` of ``r.to_dict()``).
+
+    Returns
+    -------
+    DriftEnclosure
+        Our and the published enclosure (1/s), the exact drift over T and the checks.
+    """
+    P = PUBLISHED
+    beta0 = math.radians(P["beta0_deg"])
+    checks: list[Check] = []
     checks.append(
         Check(
             "conditions (3.1) hold at the example",
             "(3.1), (2.7)",
             "1 - b > 0, (1 - b)^2 - 4ac > 0",
-            f"b = {out['bound_terms']['b']:.4g}, a c = "
-            f"{out['bound_terms']['a'] * out['bound_terms']['c']:.4g}",
+            f"b = {bound_terms['b']:.4g}, a c = {bound_terms['a'] * bound_terms['c']:.4g}",
             r.bound.holds,
             "rigorous (ball arithmetic)",
         )
@@ -162,16 +223,76 @@ def _default() -> dict:
             f"{(phi - plo) / (hi - lo):.1f} times tighter",
         )
     )
-    checks.append(
-        compare_digits(
-            "Magnus mean drift",
-            "sect. 3",
-            P["magnus_drift"],
-            r.magnus_drift,
-            3,
-            "averaging to second order in the rates",
-        )
+    return DriftEnclosure(
+        checks=tuple(checks), bound=(lo, hi), published=(plo, phi), drift_over_T=r.drift_over_T
     )
+
+
+@dataclass(frozen=True)
+class MagnusDrift(SectionResult):
+    """Sect. 3: Magnus's mean drift (averaging to second order in the rates)."""
+
+    magnus_drift: float
+
+
+def magnus_drift(r: GimbalDrift) -> MagnusDrift:
+    """Sect. 3: the Magnus mean drift against the printed -0.021 1/s.
+
+    Parameters
+    ----------
+    r : GimbalDrift
+        The analysis at the example (:func:`_analysis`).
+
+    Returns
+    -------
+    MagnusDrift
+        The drift (1/s) and the check.
+    """
+    check = compare_digits(
+        "Magnus mean drift",
+        "sect. 3",
+        PUBLISHED["magnus_drift"],
+        r.magnus_drift,
+        3,
+        "averaging to second order in the rates",
+    )
+    return MagnusDrift(checks=(check,), magnus_drift=r.magnus_drift)
+
+
+@dataclass(frozen=True)
+class SecondApproximation(SectionResult):
+    """Sect. 3, (1.3), (2.5): the second approximation alpha^(2)(T)."""
+
+    alpha2_T: float
+    coefficient_s2: float
+    beta_weight: float
+
+
+def second_approximation(
+    gyro: GimbalGyroscope, r: GimbalDrift, alpha2_T_enclosure: tuple[float, float] | list
+) -> SecondApproximation:
+    """Sect. 3, (1.3), (2.5): the coefficient of alpha^(2)(T) (printed 7.695e-8, read 7.695e-6,
+    see ``MISPRINTS``), the weight 2/9 of beta'0^2 from the hierarchy (1.3), and the hierarchy
+    against the rigorous integral of U g_2 (2.5).
+
+    Parameters
+    ----------
+    gyro : GimbalGyroscope
+        The gyroscope of the example.
+    r : GimbalDrift
+        The analysis at the example (:func:`_analysis`).
+    alpha2_T_enclosure : pair of float
+        The rigorous enclosure of alpha^(2)(T) (``alpha2_T_enclosure`` of ``r.to_dict()``).
+
+    Returns
+    -------
+    SecondApproximation
+        alpha^(2)(T), its coefficient (s^2), the weight of beta'0^2 and the checks.
+    """
+    P = PUBLISHED
+    beta0 = math.radians(P["beta0_deg"])
+    cos_b = abs(math.cos(beta0))
+    checks: list[Check] = []
     coef = -r.alpha2_T / (math.sin(beta0) / cos_b**3 * P["alpha_rate0"] ** 2)
     checks.append(
         compare_rel(
@@ -204,12 +325,51 @@ def _default() -> dict:
         compare_rel(
             "alpha^(2)(T): hierarchy (1.3) vs rigorous integral of U g_2",
             "(1.3), (2.5)",
-            (out["alpha2_T_enclosure"][0] + out["alpha2_T_enclosure"][1]) / 2,
+            (alpha2_T_enclosure[0] + alpha2_T_enclosure[1]) / 2,
             r.alpha2_T,
             1e-9,
             "DOP853 at rtol 1e-12 vs acb.integral",
         )
     )
+    return SecondApproximation(
+        checks=tuple(checks),
+        alpha2_T=r.alpha2_T,
+        coefficient_s2=coef,
+        beta_weight=float(unit_b / unit_a),
+    )
+
+
+@dataclass(frozen=True)
+class ExactMotion(SectionResult):
+    """(2.1) integrated: the exact drift, the true nutation period and the mean drift."""
+
+    drift_over_T: float
+    true_period_s: float
+    mean_drift: float
+    nutation_amplitude_rad: float
+
+
+def exact_motion(gyro: GimbalGyroscope, r: GimbalDrift) -> ExactMotion:
+    """The exact equations (2.1) and their first integrals: the drift over T by DOP853 and
+    Radau, the true nutation period and the mean drift over it by Poincare section and by
+    quadrature, and Magnus's mean drift (sect. 3) against the exact one.
+
+    Parameters
+    ----------
+    gyro : GimbalGyroscope
+        The gyroscope of the example.
+    r : GimbalDrift
+        The analysis at the example (:func:`_analysis`).
+
+    Returns
+    -------
+    ExactMotion
+        The exact drift over T (1/s), the true period (s), the mean drift (1/s), the nutation
+        amplitude (rad) and the checks.
+    """
+    P = PUBLISHED
+    beta0 = math.radians(P["beta0_deg"])
+    checks: list[Check] = []
     checks.append(
         compare_rel(
             "exact drift over T: DOP853 vs Radau",
@@ -251,22 +411,45 @@ def _default() -> dict:
             f"5 a: the next order in the nutation amplitude a = {amplitude:.3g} rad",
         )
     )
+    return ExactMotion(
+        checks=tuple(checks),
+        drift_over_T=r.drift_over_T,
+        true_period_s=r.true_period,
+        mean_drift=r.mean_drift,
+        nutation_amplitude_rad=float(amplitude),
+    )
+
+
+@cache
+def _default() -> dict:
+    """The sections in order: :func:`first_approximation_period`, :func:`drift_enclosure`,
+    :func:`magnus_drift`, :func:`second_approximation`, :func:`exact_motion`; the JSON is the
+    analysis's ``to_dict()`` with the side-by-side table and the checks."""
+    P = PUBLISHED
+    gyro = GimbalGyroscope.kuzmina1985()
+    r = _analysis()
+    out = r.to_dict()
+    period = first_approximation_period(r)
+    enclosure = drift_enclosure(gyro, r, out["bound_terms"])
+    magnus = magnus_drift(r)
+    second = second_approximation(gyro, r, out["alpha2_T_enclosure"])
+    exact = exact_motion(gyro, r)
     out.update(
         {
             "paper": "kuzmina1985",
             "citation": CITATION,
             "published": {k: (list(v) if isinstance(v, tuple) else v) for k, v in P.items()},
             "side_by_side": {
-                "drift_bound_published": list(P["drift_enclosure"]),
-                "drift_bound_ours": [lo, hi],
-                "drift_over_T_exact": r.drift_over_T,
-                "second_approximation_drift": r.alpha2_T / r.T,
-                "mean_drift_true_period": r.mean_drift,
-                "magnus_drift": r.magnus_drift,
+                "drift_bound_published": list(enclosure.published),
+                "drift_bound_ours": list(enclosure.bound),
+                "drift_over_T_exact": exact.drift_over_T,
+                "second_approximation_drift": second.alpha2_T / period.T_s,
+                "mean_drift_true_period": exact.mean_drift,
+                "magnus_drift": magnus.magnus_drift,
                 "magnus_drift_published": P["magnus_drift"],
             },
             "misprints": MISPRINTS,
-            "checks": [c.to_dict() for c in checks],
+            "checks": check_dicts(period, enclosure, magnus, second, exact),
         }
     )
     return out

@@ -6,14 +6,15 @@ trigonometric normal form); the stability results are then checked numerically o
 illustrative instrument: the design motion of sect. 5 on a manoeuvre, the first integral along
 simulated trajectories, Sylvester's criterion, and the damped eigenvalues of sect. 7.
 
-The seed text is OCR'd: where it is garbled or misprinted the check says so in its note, and
-the derivation decides (see ``MISPRINTS``).
+Where the printed text is garbled or misprinted the check says so in its note, and the
+derivation decides (see ``MISPRINTS``).
 """
 
 from __future__ import annotations
 
 import copy
 import math
+from dataclasses import dataclass
 from functools import cache
 
 import numpy as np
@@ -30,7 +31,7 @@ from gyrodyn.models.gyroframe_derivation import (
     sylvester_conditions,
 )
 from gyrodyn.plotting.gyroframe import plot_damped_response, plot_first_integral
-from gyrodyn.reproduce.checks import Check
+from gyrodyn.reproduce.checks import Check, SectionResult, check_dicts
 from gyrodyn.reproduce.figures import Figure
 from gyrodyn.scenarios.kinematics import gyroframe_trihedron
 from gyrodyn.scenarios.ship import Leg, Maneuver
@@ -41,9 +42,20 @@ __all__ = [
     "MISPRINTS",
     "OPERATING_POINT",
     "damped_response_dataset",
+    "design_motion_on_manoeuvre",
+    "dissipation",
+    "equations_of_motion",
+    "first_integral",
+    "first_integral_conservation",
     "first_integral_dataset",
+    "horizon_compass_motion",
+    "linearization",
     "printed_formulas",
+    "quadratic_form_section",
     "reproduce_merkin1961",
+    "steady_motion",
+    "sylvester_criterion",
+    "turn_rate_application",
 ]
 
 CITATION = (
@@ -55,10 +67,10 @@ CITATION = (
 #: East at 20 kn, so that v and omega are constant as sect. 6 assumes.
 OPERATING_POINT = {"latitude_deg": 60.0, "speed_kn": 20.0, "course_deg": 90.0}
 
-#: What the seed text gets wrong, and how it was decided.
+#: What the printed text gets wrong, and how it was decided.
 MISPRINTS = {
     "(4.17)": (
-        "OCR ran the first two equations together: the '=' between the first equation's "
+        "The print runs the first two equations together: the '=' between the first equation's "
         "right side and the second's left side '-2H cos(eps)(alpha' cos(beta) - ...)' is lost. "
         "Split there, both agree with the derivation term by term."
     ),
@@ -84,7 +96,7 @@ def _s(expr) -> str:
 
 
 def printed_formulas() -> dict[str, sp.Expr | sp.Matrix]:
-    """The paper's formulas as printed (after the OCR repairs listed in ``MISPRINTS``).
+    """The paper's formulas as printed (after the repairs of the misprints listed in ``MISPRINTS``).
 
     Equations (4.17) are given as ``left side - right side``, with ``d/dt(2H cos eps)``
     written out as ``-2H sin(eps) eps'`` and ``dv/dt`` as ``v_dot``.
@@ -197,13 +209,30 @@ def _symbolic_check(name, equation, printed, derived, note="", up_to_constant=()
     )
 
 
-def _derivation_checks() -> list[Check]:
+# --- the sections of the paper, one function each --------------------------------------------
+
+
+@dataclass(frozen=True)
+class EquationsOfMotion(SectionResult):
+    """Sect. 4, (4.7)-(4.17): kinematics, Routh function and the precession equations."""
+
+
+def equations_of_motion() -> EquationsOfMotion:
+    """Sect. 4, (4.7)-(4.17): every printed formula against the Routh-function derivation.
+
+    The direction cosines (4.7), the rates (4.8)-(4.10), the Routh terms (4.11), the velocity
+    of the suspension point (4.12), the kinetic terms (4.14), the potential (4.15) and forces
+    (4.16), the four precession equations (4.17) and the first reduced by the third.
+
+    Returns
+    -------
+    EquationsOfMotion
+        One symbolic check per formula (see ``MISPRINTS`` for (4.17)).
+    """
     s = SYMBOLS
     P = printed_formulas()
     eq = gyroframe_equations("general")
-    design = gyroframe_equations("design")
     omega = eq.trihedron_rate_body + eq.relative_rate
-    zero_q = {s.alpha: 0, s.beta: 0, s.gamma: 0}
     checks = [
         _symbolic_check("direction cosines", "(4.7)", P["(4.7)"], eq.direction_cosines),
         _symbolic_check("trihedron rate, frame axes", "(4.8)", P["(4.8)"], eq.trihedron_rate_body),
@@ -237,7 +266,31 @@ def _derivation_checks() -> list[Check]:
             reduced,
         )
     )
-    # sect. 5: alpha = beta = gamma = 0 is a motion iff (5.1)
+    return EquationsOfMotion(checks=tuple(checks))
+
+
+@dataclass(frozen=True)
+class HorizonCompassMotion(SectionResult):
+    """Sect. 5, (5.1): alpha = beta = gamma = 0 is a motion of (4.17)."""
+
+    residuals: tuple[str, ...]
+    eps_dot: str
+
+
+def horizon_compass_motion() -> HorizonCompassMotion:
+    """Sect. 5, (5.1): with 2H cos(eps) = m l v and the spring N(eps) of (5.1), the frame at
+    alpha = beta = gamma = 0 satisfies equations 1, 2, 4 of (4.17); equation 3 gives
+    eps' = d/dt arccos(m l v/2H), so the motion persists for any v(t), omega(t).
+
+    Returns
+    -------
+    HorizonCompassMotion
+        The residuals of equations 1, 2, 4, eps' from equation 3 and the check.
+    """
+    s = SYMBOLS
+    P = printed_formulas()
+    eq = gyroframe_equations("general")
+    zero_q = {s.alpha: 0, s.beta: 0, s.gamma: 0}
     still = {s.alpha_dot: 0, s.beta_dot: 0, s.gamma_dot: 0}
     at_rest = [r.subs(zero_q).subs(still) for r in eq.residuals]
     H_design = s.m * s.l * s.v / (2 * sp.cos(s.eps))
@@ -248,46 +301,84 @@ def _derivation_checks() -> list[Check]:
     # the third equation fixes eps'; it must be d/dt arccos(m l v / 2H) (0 < eps < pi)
     eps_dot = sp.solve(at_rest[2], s.eps_dot)[0]
     tracking = sp.simplify(eps_dot + s.m * s.l * s.v_dot / (2 * s.H * sp.sin(s.eps)))
-    checks.append(
-        Check(
-            "horizon-compass motion alpha = beta = gamma = 0",
-            "(5.1)",
-            "2H cos(eps) omega = m l omega v; 2H sin(eps) v/R = -N(eps)",
-            f"equations 1, 2, 4 with (5.1): {[_s(c) for c in cond]}; equation 3: "
-            f"eps' = {_s(eps_dot)}",
-            all(c == 0 for c in cond) and tracking == 0,
-            "exact (symbolic)",
-            None,
-            "equation 3 gives eps' = -m l v'/(2H sin eps) = d/dt arccos(m l v/2H): with (5.1) "
-            "the motion persists for any v(t), omega(t)",
-        )
+    check = Check(
+        "horizon-compass motion alpha = beta = gamma = 0",
+        "(5.1)",
+        "2H cos(eps) omega = m l omega v; 2H sin(eps) v/R = -N(eps)",
+        f"equations 1, 2, 4 with (5.1): {[_s(c) for c in cond]}; equation 3: eps' = {_s(eps_dot)}",
+        all(c == 0 for c in cond) and tracking == 0,
+        "exact (symbolic)",
+        None,
+        "equation 3 gives eps' = -m l v'/(2H sin eps) = d/dt arccos(m l v/2H): with (5.1) "
+        "the motion persists for any v(t), omega(t)",
     )
+    return HorizonCompassMotion(
+        checks=(check,), residuals=tuple(_s(c) for c in cond), eps_dot=_s(eps_dot)
+    )
+
+
+@dataclass(frozen=True)
+class FirstIntegral(SectionResult):
+    """Sect. 6, (6.2)-(6.4): the spring potential and the first integral V."""
+
+
+def first_integral() -> FirstIntegral:
+    """Sect. 6, (6.2)-(6.4): the potential Pi2 of the spring (6.2) (-dPi2/deps = N(eps) of
+    (5.1)) and the first integral V (6.4), (3.2), both equal to the derivation up to a
+    constant.
+
+    Returns
+    -------
+    FirstIntegral
+        The two symbolic checks (see ``MISPRINTS`` for (6.4)).
+    """
+    s = SYMBOLS
+    P = printed_formulas()
+    eq = gyroframe_equations("general")
+    design = gyroframe_equations("design")
     Pi2 = (design.Pi - eq.Pi).subs(s.kappa, 1)
-    checks.append(
-        _symbolic_check(
-            "potential of the spring",
-            "(6.2)",
-            P["(6.2)"],
-            Pi2,
-            "equal up to the constant of integration; -dPi2/deps is N(eps) of (5.1)",
-            up_to_constant=(s.eps,),
-        )
+    spring = _symbolic_check(
+        "potential of the spring",
+        "(6.2)",
+        P["(6.2)"],
+        Pi2,
+        "equal up to the constant of integration; -dPi2/deps is N(eps) of (5.1)",
+        up_to_constant=(s.eps,),
     )
     V = design.first_integral.subs(s.kappa, 1).subs(s.eps, s.eps0 + s.delta)
-    checks.append(
-        _symbolic_check(
-            "first integral V",
-            "(6.4), (3.2)",
-            P["(6.4)"],
-            V,
-            MISPRINTS["(6.4)"] + " Equal up to the constant of (6.2).",
-            up_to_constant=(s.alpha, s.beta, s.gamma, s.delta),
-        )
+    integral = _symbolic_check(
+        "first integral V",
+        "(6.4), (3.2)",
+        P["(6.4)"],
+        V,
+        MISPRINTS["(6.4)"] + " Equal up to the constant of (6.2).",
+        up_to_constant=(s.alpha, s.beta, s.gamma, s.delta),
     )
-    return checks
+    return FirstIntegral(checks=(spring, integral))
 
 
-def _quadratic_form_checks(qf) -> list[Check]:
+@dataclass(frozen=True)
+class QuadraticFormResult(SectionResult):
+    """Sect. 6, (6.5): V - V(0) to second order in the deviations."""
+
+    coefficients: dict[str, str]
+
+
+def quadratic_form_section(qf) -> QuadraticFormResult:
+    """Sect. 6, (6.5): every coefficient of the quadratic part of V - V(0) against the printed
+    one, and no linear terms at the motion (6.1).
+
+    Parameters
+    ----------
+    qf : QuadraticForm
+        The derived form (:func:`gyrodyn.models.gyroframe_derivation.quadratic_form`).
+
+    Returns
+    -------
+    QuadraticFormResult
+        The derived coefficients by monomial (as strings) and the checks (see ``MISPRINTS``
+        for (6.5)).
+    """
     s = SYMBOLS
     P = printed_formulas()
     x = (s.alpha, s.beta, s.gamma, s.delta)
@@ -328,10 +419,34 @@ def _quadratic_form_checks(qf) -> list[Check]:
             "exact (symbolic)",
         )
     )
-    return checks
+    return QuadraticFormResult(
+        checks=tuple(checks), coefficients={k: _s(c) for k, c in qf.coefficients.items()}
+    )
 
 
-def _sylvester_checks(qf) -> list[Check]:
+@dataclass(frozen=True)
+class SylvesterResult(SectionResult):
+    """Sect. 6, (6.6)-(6.7): Sylvester's criterion and the Schuler condition."""
+
+    margin: str
+    schuler: str
+
+
+def sylvester_criterion(qf) -> SylvesterResult:
+    """Sect. 6, (6.6)-(6.7): Sylvester's criterion on the derived (6.5) is equivalent to the
+    margin (6.6) F - m v^2/R - m R omega^2 > 0, which with F - m v^2/R = m g is omega < nu,
+    nu = sqrt(g/R) (6.7).
+
+    Parameters
+    ----------
+    qf : QuadraticForm
+        The derived form of (6.5).
+
+    Returns
+    -------
+    SylvesterResult
+        The margin (6.6), (6.6)/(m R) with g = nu^2 R, and the two checks.
+    """
     s = SYMBOLS
     margin = printed_formulas()["(6.6)"]
     minors = sylvester_conditions(qf.hessian)
@@ -349,7 +464,7 @@ def _sylvester_checks(qf) -> list[Check]:
     nu = sp.Symbol("nu", positive=True)
     with_g = sp.simplify(margin.subs(s.F, s.m * g + s.m * s.v**2 / s.R) / (s.m * s.R))
     schuler = sp.simplify(with_g.subs(g, nu**2 * s.R))
-    return [
+    checks = (
         Check(
             "Sylvester's criterion on the derived (6.5)",
             "(6.6)",
@@ -369,18 +484,91 @@ def _sylvester_checks(qf) -> list[Check]:
             bool(sp.simplify(schuler - (nu**2 - s.omega**2)) == 0),
             "exact (symbolic)",
         ),
-    ]
+    )
+    return SylvesterResult(checks=checks, margin=_s(margin), schuler=_s(schuler))
 
 
-def _numeric_part(frame: Gyroframe) -> tuple[dict, list[Check]]:
-    op = OPERATING_POINT
-    lat = math.radians(op["latitude_deg"])
+@dataclass(frozen=True)
+class SteadyMotion(SectionResult):
+    """Sect. 5-6 on the illustrative instrument at ``OPERATING_POINT`` (no checks)."""
+
+    frame: Gyroframe
+    v_m_s: float
+    omega_rad_s: float
+    nu_rad_s: float
+    eps0_rad: float
+    N_eps0_N_m: float
+    quadratic_form: dict[str, float]
+    stability_margin_N: float
+
+    def operating_point(self) -> dict:
+        """The JSON block ``operating_point``."""
+        frame = self.frame
+        return {
+            **OPERATING_POINT,
+            "absolute_speed_m_s": self.v_m_s,
+            "omega_rad_s": self.omega_rad_s,
+            "H_N_m_s": frame.H_N_m_s,
+            "mass_kg": frame.mass_kg,
+            "arm_m": frame.arm_m,
+            "attraction_N": frame.attraction_N,
+        }
+
+
+def steady_motion(frame: Gyroframe) -> SteadyMotion:
+    """Sect. 5-6 at ``OPERATING_POINT``: v and omega of (4.3), (4.6), eps0 and N(eps0) of
+    (5.1), the quadratic form (6.5), the margin (6.6) and nu of (6.7).
+
+    Parameters
+    ----------
+    frame : Gyroframe
+        The instrument.
+
+    Returns
+    -------
+    SteadyMotion
+        The steady motion's values.
+    """
     v, omega = _steady_motion(frame)
-    nu = float(frame.nu_rad_s(v))
     eps0 = float(frame.eps0_rad(v))
-    checks: list[Check] = []
+    return SteadyMotion(
+        checks=(),
+        frame=frame,
+        v_m_s=v,
+        omega_rad_s=omega,
+        nu_rad_s=float(frame.nu_rad_s(v)),
+        eps0_rad=eps0,
+        N_eps0_N_m=float(frame.spring_torque_N_m(eps0)),
+        quadratic_form=frame.quadratic_form(v, omega),
+        stability_margin_N=float(frame.stability_margin_N(v, omega)),
+    )
 
-    # Design motion on a manoeuvre with v and omega changing (sect. 5).
+
+@dataclass(frozen=True)
+class ManoeuvreResult(SectionResult):
+    """Sect. 5, (5.1): the design motion simulated along a manoeuvre."""
+
+    max_tilt_rad: float
+    max_eps_error_rad: float
+    speed_spread_m_s: float
+    rate_spread_rad_s: float
+
+
+def design_motion_on_manoeuvre(frame: Gyroframe) -> ManoeuvreResult:
+    """Sect. 5, (5.1): the frame, started on the horizon-compass motion, stays level and on
+    North (eps = eps0(v(t))) along a manoeuvre on which v and omega change.
+
+    Parameters
+    ----------
+    frame : Gyroframe
+        The instrument.
+
+    Returns
+    -------
+    ManoeuvreResult
+        The largest deviations, the spreads of v and omega, and the check.
+    """
+    lat = math.radians(OPERATING_POINT["latitude_deg"])
     maneuver = Maneuver.sequence(
         lat,
         10 * KNOT_M_S,
@@ -398,20 +586,49 @@ def _numeric_part(frame: Gyroframe) -> tuple[dict, list[Check]]:
     tilt = float(np.max(np.abs(run.state[:, :3])))
     eps_err = float(np.max(np.abs(run.state[:, 3] - run.eps0_rad)))
     spread = (float(np.ptp(run.v_m_s)), float(np.ptp(run.omega_rad_s)))
-    checks.append(
-        Check(
-            "frame stays level and on North along a manoeuvre",
-            "sect. 5, (5.1)",
-            "alpha = beta = gamma = 0, eps = eps0(v(t))",
-            f"max |alpha, beta, gamma| = {tilt:.3g} rad, max |eps - eps0| = {eps_err:.3g} rad "
-            f"(v varies by {spread[0]:.3g} m/s, omega by {spread[1]:.3g} rad/s)",
-            tilt < 1e-9 and eps_err < 1e-9,
-            "< 1e-9 rad (integration at rtol 1e-12)",
-        )
+    check = Check(
+        "frame stays level and on North along a manoeuvre",
+        "sect. 5, (5.1)",
+        "alpha = beta = gamma = 0, eps = eps0(v(t))",
+        f"max |alpha, beta, gamma| = {tilt:.3g} rad, max |eps - eps0| = {eps_err:.3g} rad "
+        f"(v varies by {spread[0]:.3g} m/s, omega by {spread[1]:.3g} rad/s)",
+        tilt < 1e-9 and eps_err < 1e-9,
+        "< 1e-9 rad (integration at rtol 1e-12)",
+    )
+    return ManoeuvreResult(
+        checks=(check,),
+        max_tilt_rad=tilt,
+        max_eps_error_rad=eps_err,
+        speed_spread_m_s=spread[0],
+        rate_spread_rad_s=spread[1],
     )
 
-    # First integral along a perturbed trajectory, 10 Schuler periods (sect. 6).
-    periods = 10 * 2 * math.pi / nu
+
+@dataclass(frozen=True)
+class FirstIntegralConservation(SectionResult):
+    """Sect. 6, (3.2), (6.4): V along simulated perturbed trajectories."""
+
+    rel_drift_dop853: float
+    rel_drift_rk45: float
+
+
+def first_integral_conservation(steady: SteadyMotion) -> FirstIntegralConservation:
+    """Sect. 6, (3.2), (6.4): the first integral along a trajectory from
+    ``FIRST_INTEGRAL_OFFSETS_RAD`` over 10 Schuler periods (DOP853; the figure's trajectory)
+    and over 1 (RK45).
+
+    Parameters
+    ----------
+    steady : SteadyMotion
+        The steady motion of :func:`steady_motion`.
+
+    Returns
+    -------
+    FirstIntegralConservation
+        The largest relative drifts of V and the check.
+    """
+    frame, v, omega = steady.frame, steady.v_m_s, steady.omega_rad_s
+    periods = 10 * 2 * math.pi / steady.nu_rad_s
     drifts = {}
     for method in ("DOP853", "RK45"):
         # the DOP853 run is also the figure's (first_integral_dataset): one trajectory
@@ -419,42 +636,90 @@ def _numeric_part(frame: Gyroframe) -> tuple[dict, list[Check]]:
                            method, 1e-12, 1e-15, 2001)  # fmt: skip
         W = tr.perturbation_energy_J
         drifts[method] = float(np.max(np.abs(W - W[0])) / abs(W[0]))
-    checks.append(
-        Check(
-            "first integral conserved",
-            "(3.2), (6.4)",
-            "V = const",
-            f"max |W(t) - W(0)| / W(0) = {drifts['DOP853']:.3g} over 10 Schuler periods "
-            f"(DOP853); {drifts['RK45']:.3g} over 1 (RK45)",
-            drifts["DOP853"] < 1e-9 and drifts["RK45"] < 1e-9,
-            "< 1e-9 relative to W(0) (integration at rtol 1e-12)",
-        )
+    check = Check(
+        "first integral conserved",
+        "(3.2), (6.4)",
+        "V = const",
+        f"max |W(t) - W(0)| / W(0) = {drifts['DOP853']:.3g} over 10 Schuler periods "
+        f"(DOP853); {drifts['RK45']:.3g} over 1 (RK45)",
+        drifts["DOP853"] < 1e-9 and drifts["RK45"] < 1e-9,
+        "< 1e-9 relative to W(0) (integration at rtol 1e-12)",
+    )
+    return FirstIntegralConservation(
+        checks=(check,), rel_drift_dop853=drifts["DOP853"], rel_drift_rk45=drifts["RK45"]
     )
 
-    # Linearization: analytic characteristic equation vs numeric eigenvalues.
+
+@dataclass(frozen=True)
+class Linearization(SectionResult):
+    """Sect. 6: the linearization of (4.17) about the design motion."""
+
+    eigenvalues: np.ndarray
+    roots_sq: np.ndarray
+
+
+def linearization(steady: SteadyMotion) -> Linearization:
+    """Sect. 6, linearization of (4.17): the numeric eigenvalues against the roots of the
+    closed-form characteristic equation (purely imaginary below nu).
+
+    Parameters
+    ----------
+    steady : SteadyMotion
+        The steady motion of :func:`steady_motion`.
+
+    Returns
+    -------
+    Linearization
+        The eigenvalues (1/s), the roots lambda^2 (1/s^2) and the check.
+    """
+    frame, v, omega, nu = steady.frame, steady.v_m_s, steady.omega_rad_s, steady.nu_rad_s
     lam = frame.eigenvalues(v, omega)
     s_num = np.sort((lam**2).real)[::2]
     s_ana = np.sort(frame.characteristic_roots_sq(v, omega))
-    checks.append(
-        Check(
-            "undamped eigenvalues: numeric vs closed-form characteristic equation",
-            "linearization of (4.17)",
-            f"lambda^2 = {list(map(float, s_ana))}",
-            f"lambda^2 = {list(map(float, s_num))}",
-            bool(np.allclose(s_num, s_ana, rtol=1e-9))
-            and float(np.max(np.abs(lam.real))) < 1e-9 * nu,
-            "rel <= 1e-9 (LAPACK eigenvalues of a 4x4 matrix)",
-        )
+    check = Check(
+        "undamped eigenvalues: numeric vs closed-form characteristic equation",
+        "linearization of (4.17)",
+        f"lambda^2 = {list(map(float, s_ana))}",
+        f"lambda^2 = {list(map(float, s_num))}",
+        bool(np.allclose(s_num, s_ana, rtol=1e-9)) and float(np.max(np.abs(lam.real))) < 1e-9 * nu,
+        "rel <= 1e-9 (LAPACK eigenvalues of a 4x4 matrix)",
     )
+    return Linearization(checks=(check,), eigenvalues=lam, roots_sq=s_ana)
 
-    # Dissipation (sect. 7).
-    damping = 0.05 * 2 * frame.H_N_m_s * math.cos(eps0)
+
+@dataclass(frozen=True)
+class Dissipation(SectionResult):
+    """Sect. 7: the damped frame below and above nu."""
+
+    damping_N_m_s: float
+    eigenvalues: dict[str, np.ndarray]
+    growth_rate: float
+    fitted_growth_rate: float
+
+
+def dissipation(steady: SteadyMotion) -> Dissipation:
+    """Sect. 7: with dissipation on every coordinate the equilibrium is asymptotically stable
+    at omega = nu/2 and unstable at omega = 2 nu; the growth rate of the unstable mode is
+    confirmed by simulation.
+
+    Parameters
+    ----------
+    steady : SteadyMotion
+        The steady motion of :func:`steady_motion`.
+
+    Returns
+    -------
+    Dissipation
+        The damping coefficient, the damped eigenvalues, the growth rates and the checks.
+    """
+    frame, v, nu = steady.frame, steady.v_m_s, steady.nu_rad_s
+    damping = 0.05 * 2 * frame.H_N_m_s * math.cos(steady.eps0_rad)
     damped = frame.with_damping([damping] * 4)
     eig = {}
     for key, w in (("omega_half_nu", nu / 2), ("omega_twice_nu", 2 * nu)):
         eig[key] = damped.eigenvalues(v, w)
     growth = float(np.max(eig["omega_twice_nu"].real))
-    checks.append(
+    checks = [
         Check(
             "damped equilibrium: asymptotically stable below nu, unstable above",
             "sect. 7",
@@ -463,7 +728,7 @@ def _numeric_part(frame: Gyroframe) -> tuple[dict, list[Check]]:
             bool(np.max(eig["omega_half_nu"].real) < 0 and growth > 0),
             "sign of the real parts",
         )
-    )
+    ]
     # One oscillation period P of the growing mode multiplies its amplitude by exp(Re P).
     mode = eig["omega_twice_nu"][np.argmax(eig["omega_twice_nu"].real)]
     P = 2 * math.pi / abs(float(mode.imag))
@@ -490,49 +755,66 @@ def _numeric_part(frame: Gyroframe) -> tuple[dict, list[Check]]:
             abs(fitted - growth) / growth,
         )
     )
+    return Dissipation(
+        checks=tuple(checks),
+        damping_N_m_s=damping,
+        eigenvalues=eig,
+        growth_rate=growth,
+        fitted_growth_rate=fitted,
+    )
 
+
+@dataclass(frozen=True)
+class TurnRateApplication(SectionResult):
+    """Sect. 6-7 applied: the slowest steady turn at which (6.6) fails (no checks)."""
+
+    latitudes_deg: tuple[float, ...]
+    speeds_kn: tuple[float, ...]
+    port_deg_s: list
+    starboard_deg_s: list
+
+    def to_dict(self) -> dict:
+        """The JSON block ``turn_rate_limits``."""
+        return {
+            "latitudes_deg": list(self.latitudes_deg),
+            "speeds_kn": list(self.speeds_kn),
+            "port_deg_s": self.port_deg_s,
+            "starboard_deg_s": self.starboard_deg_s,
+            "explanation": (
+                "Slowest steady turn (deg/s) at which |omega| of (4.6) reaches nu on some "
+                "course: beyond it the quasi-static criterion (6.6) fails and, with damping, "
+                "the frame swings up (sect. 7). High latitude and high speed lower the limit."
+            ),
+        }
+
+
+def turn_rate_application(frame: Gyroframe) -> TurnRateApplication:
+    """Sect. 6-7 applied: the turn rate of (4.6) at which |omega| reaches nu, (6.6)-(6.7),
+    at 60, 70, 80 deg and 10, 20, 30 kn, to port and to starboard.
+
+    Parameters
+    ----------
+    frame : Gyroframe
+        The instrument.
+
+    Returns
+    -------
+    TurnRateApplication
+        The limits in deg/s (rounded to 4 decimals), latitude by speed.
+    """
+    lat_deg, speed_kn = (60.0, 70.0, 80.0), (10.0, 20.0, 30.0)
     limits = turn_rate_limits(
         frame,
-        np.radians([[60.0], [70.0], [80.0]]),
-        np.array([10.0, 20.0, 30.0]) * KNOT_M_S,
+        np.radians([[lat] for lat in lat_deg]),
+        np.array(speed_kn) * KNOT_M_S,
     )
-    application = {
-        "latitudes_deg": [60.0, 70.0, 80.0],
-        "speeds_kn": [10.0, 20.0, 30.0],
-        "port_deg_s": np.degrees(limits.port_rad_s).round(4).tolist(),
-        "starboard_deg_s": np.degrees(limits.starboard_rad_s).round(4).tolist(),
-        "explanation": (
-            "Slowest steady turn (deg/s) at which |omega| of (4.6) reaches nu on some course: "
-            "beyond it the quasi-static criterion (6.6) fails and, with damping, the frame "
-            "swings up (sect. 7). High latitude and high speed lower the limit."
-        ),
-    }
-    values = {
-        "operating_point": {
-            **OPERATING_POINT,
-            "absolute_speed_m_s": v,
-            "omega_rad_s": omega,
-            "H_N_m_s": frame.H_N_m_s,
-            "mass_kg": frame.mass_kg,
-            "arm_m": frame.arm_m,
-            "attraction_N": frame.attraction_N,
-        },
-        "eps0": eps0,
-        "eps0_deg": math.degrees(eps0),
-        "N_eps0": float(frame.spring_torque_N_m(eps0)),
-        "quadratic_form": frame.quadratic_form(v, omega),
-        "stability_margin": float(frame.stability_margin_N(v, omega)),
-        "nu": nu,
-        "schuler_period_min": 2 * math.pi / nu / 60,
-        "first_integral_rel_drift": drifts["DOP853"],
-        "damping_N_m_s": damping,
-        "eigenvalues_undamped": [[float(z.real), float(z.imag)] for z in lam],
-        "eigenvalues_damped": {
-            k: [[float(z.real), float(z.imag)] for z in val] for k, val in eig.items()
-        },
-        "turn_rate_limits": application,
-    }
-    return values, checks
+    return TurnRateApplication(
+        checks=(),
+        latitudes_deg=lat_deg,
+        speeds_kn=speed_kn,
+        port_deg_s=np.degrees(limits.port_rad_s).round(4).tolist(),
+        starboard_deg_s=np.degrees(limits.starboard_rad_s).round(4).tolist(),
+    )
 
 
 @cache
@@ -554,16 +836,58 @@ def reproduce_merkin1961(frame: Gyroframe | None = None) -> dict:
 
 
 def _reproduce(frame: Gyroframe) -> dict:
+    """The sections in order: the formulas of sect. 4-6 (:func:`equations_of_motion`,
+    :func:`horizon_compass_motion`, :func:`first_integral`, :func:`quadratic_form_section`,
+    :func:`sylvester_criterion`), then the numeric checks on ``frame``
+    (:func:`steady_motion`, :func:`design_motion_on_manoeuvre`,
+    :func:`first_integral_conservation`, :func:`linearization`, :func:`dissipation`,
+    :func:`turn_rate_application`)."""
     qf = quadratic_form()
-    checks = _derivation_checks() + _quadratic_form_checks(qf) + _sylvester_checks(qf)
-    values, numeric = _numeric_part(frame)
+    equations = equations_of_motion()
+    design = horizon_compass_motion()
+    integral = first_integral()
+    form = quadratic_form_section(qf)
+    sylvester = sylvester_criterion(qf)
+    steady = steady_motion(frame)
+    manoeuvre = design_motion_on_manoeuvre(frame)
+    conservation = first_integral_conservation(steady)
+    linear = linearization(steady)
+    damped = dissipation(steady)
+    application = turn_rate_application(frame)
+    nu = steady.nu_rad_s
     return {
         "paper": "merkin1961",
         "citation": CITATION,
-        **values,
-        "quadratic_form_symbolic": {k: _s(c) for k, c in qf.coefficients.items()},
+        "operating_point": steady.operating_point(),
+        "eps0": steady.eps0_rad,
+        "eps0_deg": math.degrees(steady.eps0_rad),
+        "N_eps0": steady.N_eps0_N_m,
+        "quadratic_form": steady.quadratic_form,
+        "stability_margin": steady.stability_margin_N,
+        "nu": nu,
+        "schuler_period_min": 2 * math.pi / nu / 60,
+        "first_integral_rel_drift": conservation.rel_drift_dop853,
+        "damping_N_m_s": damped.damping_N_m_s,
+        "eigenvalues_undamped": [[float(z.real), float(z.imag)] for z in linear.eigenvalues],
+        "eigenvalues_damped": {
+            k: [[float(z.real), float(z.imag)] for z in val]
+            for k, val in damped.eigenvalues.items()
+        },
+        "turn_rate_limits": application.to_dict(),
+        "quadratic_form_symbolic": form.coefficients,
         "misprints": MISPRINTS,
-        "checks": [c.to_dict() for c in checks + numeric],
+        "checks": check_dicts(
+            equations,
+            design,
+            integral,
+            form,
+            sylvester,
+            manoeuvre,
+            conservation,
+            linear,
+            damped,
+            application,
+        ),
     }
 
 

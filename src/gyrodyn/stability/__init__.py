@@ -4,6 +4,7 @@ Generic numerics: nothing here knows about a particular instrument.
 """
 
 from gyrodyn.stability.floquet import (
+    RK_METHODS,
     LinearPeriodicSystem,
     MonodromyResult,
     MonodromyStatus,
@@ -26,6 +27,8 @@ from gyrodyn.stability.lyapunov import (
     verdicts,
 )
 from gyrodyn.stability.solve import (
+    FLOQUET_METHODS,
+    VERDICT_LABELS,
     FloquetSolution,
     amplification_history,
     floquet_monodromy,
@@ -36,6 +39,9 @@ from gyrodyn.stability.taylor import TrigPolynomialSystem, monodromy_trig
 from gyrodyn.stability.verdict import FloquetVerdict, floquet_verdict, krein_signatures
 
 __all__ = [
+    "FLOQUET_METHODS",
+    "RK_METHODS",
+    "VERDICT_LABELS",
     "FloquetSolution",
     "FloquetVerdict",
     "LinearPeriodicSystem",

@@ -23,9 +23,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from gyrodyn.errors import InputError
+from gyrodyn.fields import Quantity, to_dataset
 from gyrodyn.stability.tableaus import DORMAND_PRINCE_54, Tableau
 
 __all__ = [
+    "RK_METHODS",
     "LinearPeriodicSystem",
     "MonodromyResult",
     "MonodromyStatus",
@@ -35,7 +37,10 @@ __all__ = [
 ]
 
 MatrixFunction = Callable[[NDArray], NDArray]
-_METHODS: dict[str, Tableau] = {"dopri5": DORMAND_PRINCE_54, "auto": DORMAND_PRINCE_54}
+#: The Runge-Kutta pairs of this engine, by name (``method=`` of :func:`propagate` and
+#: :func:`monodromy`). "auto" (the fastest path that meets rtol, Taylor or Runge-Kutta) is
+#: not a tableau: it belongs to :func:`gyrodyn.stability.solve.floquet_monodromy`.
+RK_METHODS: dict[str, Tableau] = {"dopri5": DORMAND_PRINCE_54}
 
 
 # Helpers of the results' __repr__ and to_xarray (shared with stability.solve) --------------
@@ -122,6 +127,13 @@ class LinearPeriodicSystem:
         ``2 pi t / T`` with at most this many harmonics (Koshlyakov's (4.5) on a circulation:
         1). The Taylor fast path then takes its Fourier coefficients from ``2 harmonics + 2``
         samples, with no search for the truncation.
+    reciprocal : bool, optional
+        Whether the characteristic equation of M is reciprocal (its multipliers come in pairs
+        ``rho, 1/rho``) at every point. ``None`` (default): exactly when a
+        ``symplectic_form`` is given (Hamiltonian). ``True`` declares it without a form
+        (e.g. a time-reversible system, ``R A(-t) R = -A(t)``); ``False`` refuses it. For
+        n = 4 a reciprocal system gets Lyapunov's verdict (3.8) from
+        :func:`~gyrodyn.stability.solve.solve_floquet`, any other the general one.
     """
 
     matrix: MatrixFunction
@@ -130,6 +142,14 @@ class LinearPeriodicSystem:
     symplectic_form: NDArray | None = None
     name: str = ""
     harmonics: int | None = None
+    reciprocal: bool | None = None
+
+    @property
+    def is_reciprocal(self) -> bool:
+        """The declared :attr:`reciprocal`, or whether a ``symplectic_form`` is given."""
+        if self.reciprocal is not None:
+            return bool(self.reciprocal)
+        return self.symplectic_form is not None
 
 
 @dataclass(frozen=True)
@@ -255,48 +275,58 @@ class MonodromyResult:
             ``error_estimate``, ``liouville_residual``; every variable has ``units`` and
             ``long_name``; ``steps`` is an attribute.
         """
-        import xarray as xr
+        d = _batch_dims(self.batch_shape, dims)
+        return to_dataset(
+            self, _MONODROMY_QUANTITIES, batch_dims=d, attrs={"steps": int(self.steps)}
+        )
 
-        shape = self.batch_shape
-        d = _batch_dims(shape, dims)
-        log_scale = np.zeros(shape) if self.log_scale is None else self.log_scale
-        data = {
-            "monodromy": (
-                (*d, "row", "column"),
-                np.asarray(self.matrix),
-                {"units": "1", "long_name": "monodromy matrix M = X(T) (times exp(-log_scale))"},
-            ),
-            "log_scale": (
-                d,
-                np.broadcast_to(np.asarray(log_scale, dtype=float), shape),
-                {"units": "1", "long_name": "M = monodromy * exp(log_scale)"},
-            ),
-            "status": (
-                d,
-                np.asarray(self.status),
-                {
-                    "units": "1",
-                    "long_name": "integration status",
-                    "flag_values": list(range(len(MonodromyStatus))),
-                    "flag_meanings": " ".join(s.name for s in MonodromyStatus),
-                },
-            ),
-            "error_estimate": (
-                d,
-                np.asarray(self.error_estimate, dtype=float),
-                {"units": "1", "long_name": "estimated relative error of M (max-norm)"},
-            ),
-            "liouville_residual": (
-                d,
-                np.asarray(self.liouville_residual, dtype=float),
-                {"units": "1", "long_name": "|det M - exp(int tr A)| / exp(int tr A)"},
-            ),
-        }
-        return xr.Dataset(data, attrs={"steps": int(self.steps)})
+
+def _log_scale_values(res: MonodromyResult) -> NDArray:
+    shape = res.batch_shape
+    log_scale = np.zeros(shape) if res.log_scale is None else res.log_scale
+    return np.broadcast_to(np.asarray(log_scale, dtype=float), shape)
+
+
+#: The exported quantities of :meth:`MonodromyResult.to_xarray`, declared once.
+_MONODROMY_QUANTITIES = (
+    Quantity(
+        "monodromy", "1", "monodromy matrix M = X(T) (times exp(-log_scale))",
+        (..., "row", "column"), lambda r: np.asarray(r.matrix),
+    ),
+    Quantity("log_scale", "1", "M = monodromy * exp(log_scale)", (...,), _log_scale_values),
+    Quantity(
+        "status", "1", "integration status", (...,), lambda r: np.asarray(r.status),
+        flags=MonodromyStatus,
+    ),
+    Quantity(
+        "error_estimate", "1", "estimated relative error of M (max-norm)", (...,),
+        lambda r: np.asarray(r.error_estimate, dtype=float),
+    ),
+    Quantity(
+        "liouville_residual", "1", "|det M - exp(int tr A)| / exp(int tr A)", (...,),
+        lambda r: np.asarray(r.liouville_residual, dtype=float),
+    ),
+)  # fmt: skip
 
 
 def _max_abs(x: NDArray) -> NDArray:
     return np.max(np.abs(x), axis=(-2, -1))
+
+
+def _tableau(method: str) -> Tableau:
+    """The Runge-Kutta pair named ``method``; "auto" and unknown names are refused."""
+    if method in RK_METHODS:
+        return RK_METHODS[method]
+    allowed = " or ".join(repr(m) for m in RK_METHODS)
+    if method == "auto":
+        raise InputError(
+            "method",
+            "'auto' is not a Runge-Kutta method of this engine",
+            allowed,
+            "For the fastest path that meets rtol (Taylor or Runge-Kutta) call "
+            "gyrodyn.stability.floquet_monodromy or solve_floquet with method='auto'",
+        )
+    raise InputError("method", f"got {method!r}", allowed)
 
 
 def propagate(
@@ -306,7 +336,7 @@ def propagate(
     fractions: ArrayLike = (1.0,),
     rtol: float = 1e-10,
     atol: float | None = None,
-    method: str = "auto",
+    method: str = "dopri5",
     max_steps: int = 200_000,
     batch_shape: tuple[int, ...] | None = None,
 ) -> Propagation:
@@ -324,7 +354,10 @@ def propagate(
         Relative tolerance on each step's local error, norm-wise in ``||X||``.
     atol : float, optional
         Absolute floor of the error scale; default ``rtol * 1e-3``.
-    method : {"auto", "dopri5"}
+    method : {"dopri5"}
+        The Runge-Kutta pair (:data:`RK_METHODS`): "dopri5", Dormand-Prince 5(4). "auto" is
+        refused here: the choice between the Taylor fast path and this engine is
+        :func:`~gyrodyn.stability.solve.floquet_monodromy`'s (and ``solve_floquet``'s).
     max_steps : int
     batch_shape : tuple, optional
         Known batch shape; found from ``A(0)`` otherwise.
@@ -333,11 +366,9 @@ def propagate(
     -------
     Propagation
     """
-    if method not in _METHODS:
-        raise InputError("method", f"got {method!r}", " or ".join(repr(m) for m in _METHODS))
+    tab = _tableau(method)
     if not (0 < rtol < 1):
         raise InputError("rtol", f"got {rtol!r}", "0 < rtol < 1")
-    tab = _METHODS[method]
     atol = rtol * 1e-3 if atol is None else atol
     fr = np.asarray(fractions, dtype=float).ravel()
     if fr.size == 0 or np.any(np.diff(fr) <= 0) or fr[0] <= 0 or fr[-1] > 1:
@@ -437,7 +468,7 @@ def monodromy(
     *,
     rtol: float = 1e-10,
     atol: float | None = None,
-    method: str = "auto",
+    method: str = "dopri5",
     max_steps: int = 200_000,
 ) -> MonodromyResult:
     """Monodromy matrices ``M = X(T)`` of ``dx/dt = A(t) x`` for a batch of systems.
@@ -449,7 +480,9 @@ def monodromy(
     period : float or array_like
         Period T (s), broadcastable to the batch shape.
     rtol, atol, method, max_steps
-        See :func:`propagate`.
+        See :func:`propagate`: ``method`` names a Runge-Kutta pair (default "dopri5"); for
+        "auto" (Taylor where it meets rtol) use
+        :func:`~gyrodyn.stability.solve.floquet_monodromy`.
 
     Returns
     -------

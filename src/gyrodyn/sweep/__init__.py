@@ -1,17 +1,16 @@
-"""Parameter sweeps: stability charts over named parameter axes, chunked, resumable, distributable."""
+"""Parameter sweeps: stability charts of any periodic model over named parameter axes,
+chunked, resumable, distributable."""
 
 from gyrodyn.sweep.adaptive import run_adaptive
-from gyrodyn.sweep.chart import DEFAULTS, TwoRotorChart, assemble, evaluate_chunk, run_chart
-from gyrodyn.sweep.grid import PARAMETERS, Axis, Parameter
+from gyrodyn.sweep.chart import Chart, assemble, evaluate_chunk, evaluate_points, run_chart
+from gyrodyn.sweep.grid import Axis
 
 __all__ = [
-    "DEFAULTS",
-    "PARAMETERS",
     "Axis",
-    "Parameter",
-    "TwoRotorChart",
+    "Chart",
     "assemble",
     "evaluate_chunk",
+    "evaluate_points",
     "run_adaptive",
     "run_chart",
 ]

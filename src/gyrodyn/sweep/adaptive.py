@@ -18,16 +18,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from gyrodyn.stability.lyapunov import ReciprocalVerdict, boundary_margins
-from gyrodyn.sweep.chart import FIELDS, TwoRotorChart, _dataset, evaluate_points
+from gyrodyn.errors import InputError
+from gyrodyn.stability.lyapunov import boundary_margins
+from gyrodyn.sweep.chart import FIELDS, Chart, _dataset, evaluate_points
 
 __all__ = ["run_adaptive"]
 
-_STABLE = ReciprocalVerdict.STABLE.code
-_UNDECIDED = ReciprocalVerdict.UNDECIDED.code
 
-
-def run_adaptive(chart: TwoRotorChart, *, levels: int = 4, band: float = 0.5):
+def run_adaptive(chart: Chart, *, levels: int = 4, band: float = 0.5):
     """A chart evaluated boundary-first; returns ``(xarray.Dataset, n_evaluated)``.
 
     Parameters
@@ -41,7 +39,12 @@ def run_adaptive(chart: TwoRotorChart, *, levels: int = 4, band: float = 0.5):
     ny, nx = chart.shape
     step = 2**levels
     if levels < 1 or (ny - 1) % step or (nx - 1) % step:
-        raise ValueError(f"each axis needs k * 2^levels + 1 = k * {step} + 1 points, levels >= 1")
+        raise InputError(
+            "levels",
+            f"the axes have {nx} and {ny} points",
+            f"each axis k * 2^levels + 1 = k * {step} + 1 points, levels >= 1",
+        )
+    undecided = chart.verdict_enum.UNDECIDED.code
     flat = {
         k: np.full(ny * nx, np.nan if t == np.float64 else -2, dtype=t) for k, t in FIELDS.items()
     }
@@ -64,7 +67,7 @@ def run_adaptive(chart: TwoRotorChart, *, levels: int = 4, band: float = 0.5):
     def needs_split(y0, x0, s) -> bool:
         corners = [(y0, x0), (y0, x0 + s), (y0 + s, x0), (y0 + s, x0 + s)]
         v = {int(value("verdict", *c)) for c in corners}
-        if len(v) > 1 or min(v) < 0 or _UNDECIDED in v:
+        if len(v) > 1 or min(v) < 0 or undecided in v:
             return True
         A1 = np.array([value("A1", *c) for c in corners])
         A2 = np.array([value("A2", *c) for c in corners])

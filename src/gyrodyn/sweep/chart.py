@@ -1,12 +1,14 @@
-"""Stability charts of the two-rotor gyrocompass over a parameter plane, chunked and resumable.
+"""Stability charts of any periodic model over a parameter plane, chunked and resumable.
 
-A chart is a grid over two named parameters (the others fixed). The grid is cut into chunks
-of ``chunk_size`` points (row-major over (y, x)); each chunk is one batched Floquet problem
-(:func:`evaluate_chunk`, a pure function of the chart and the chunk's index range), written to
-its own file in the work directory as soon as it is done. A rerun with the same chart finds the
-finished chunks and computes only the rest; a different chart refuses the directory. Chunks
-run in-process, or on a ``dask.distributed`` cluster, with the same results bit for bit (the
-same function on the same chunk).
+A chart is a grid over two named parameters of a model's parameter space (the others fixed)
+and a :class:`~gyrodyn.stability.model.PeriodicModel` that builds the batched linear periodic
+system of any set of points. The grid is cut into chunks of ``chunk_size`` points (row-major
+over (y, x)); each chunk is one batched Floquet problem (:func:`evaluate_chunk`, a pure
+function of the chart and the chunk's index range), written to its own file in the work
+directory as soon as it is done. A rerun with the same chart finds the finished chunks and
+computes only the rest; a different chart refuses the directory. Chunks run in-process, or
+on a ``dask.distributed`` cluster, with the same results bit for bit (the same function on
+the same chunk). This module knows no instrument.
 """
 
 from __future__ import annotations
@@ -21,32 +23,24 @@ from pathlib import Path
 
 import numpy as np
 
-from gyrodyn.constants.earth import EARTH
 from gyrodyn.errors import GyrodynWarning, InputError
-from gyrodyn.models.two_rotor_gyrocompass import (
-    PAPER_POINT,
-    TwoRotorGyrocompass,
-    two_rotor_system,
-)
-from gyrodyn.scenarios.ship import Maneuver
 from gyrodyn.stability.floquet import MonodromyStatus
 from gyrodyn.stability.lyapunov import ReciprocalVerdict, boundary_distance, boundary_margins
+from gyrodyn.stability.model import PeriodicModel
 from gyrodyn.stability.solve import solve_floquet
 from gyrodyn.stability.verdict import FloquetVerdict
-from gyrodyn.sweep.grid import PARAMETERS, Axis
+from gyrodyn.sweep.grid import Axis
 
 __all__ = [
-    "DEFAULTS",
-    "TwoRotorChart",
+    "FIELDS",
+    "MAX_POINTS",
+    "Chart",
     "assemble",
     "evaluate_chunk",
     "evaluate_points",
     "run_chart",
     "write_netcdf",
 ]
-
-#: Fixed values (SI) for the parameters a chart does not vary: Koshlyakov 1959, sect. 4.
-DEFAULTS = dict(PAPER_POINT)
 
 #: Per-point result arrays of a chunk and their dtypes.
 FIELDS = {
@@ -61,56 +55,77 @@ FIELDS = {
     "error_estimate": np.float64,
 }
 
+#: Largest chart computed without ``max_points`` raised explicitly (about 2 min on 2 cores).
+MAX_POINTS = 10_000_000
+
 
 @dataclass(frozen=True)
-class TwoRotorChart:
-    """A chart of Lyapunov's verdict (3.8) for the two-rotor gyrocompass on circulations.
+class Chart:
+    """A stability chart of a periodic model over two of its parameters.
 
     Parameters
     ----------
+    model : PeriodicModel
+        Any model that builds a batched linear periodic system from parameter arrays.
     x, y : Axis
-        The two varied parameters (names from :data:`gyrodyn.sweep.grid.PARAMETERS`).
+        The two varied parameters (of ``model.space``).
     fixed : dict
-        SI values of the other parameters; missing ones take :data:`DEFAULTS`.
-    form : {"simplified", "exact", "full"}
+        SI values of the other parameters; missing ones take their defaults.
+    choices : dict
+        The model's discrete choices (``{"form": "simplified"}``); missing ones take theirs.
     rtol : float
     chunk_size : int
         Points per batched Floquet problem (memory is bounded by this, not by the chart).
+    max_points : int
+        Refuse a larger chart (raise it explicitly for a bigger one).
+
+    Notes
+    -----
+    The verdict of a reciprocal model is Lyapunov's (3.8)
+    (:class:`~gyrodyn.stability.lyapunov.ReciprocalVerdict`), with A1, A2 and the margins of
+    its boundaries; of any other model the general verdict from the multipliers
+    (:class:`~gyrodyn.stability.verdict.FloquetVerdict`).
     """
 
+    model: PeriodicModel
     x: Axis
     y: Axis
     fixed: dict = field(default_factory=dict)
-    form: str = "simplified"
+    choices: dict = field(default_factory=dict)
     rtol: float = 1e-10
     chunk_size: int = 4096
+    max_points: int = MAX_POINTS
 
     def __post_init__(self) -> None:
+        space = self.model.space
         if self.x.name == self.y.name:
-            raise InputError("--y", f"the same parameter as --x ({self.x.name})", "two different")
-        unknown = set(self.fixed) - set(PARAMETERS)
-        if unknown:
-            raise InputError(
-                "fixed", f"unknown parameters {sorted(unknown)}", ", ".join(PARAMETERS)
-            )
-        if self.form not in ("simplified", "exact", "full"):
-            raise InputError("--form", f"got {self.form!r}", "simplified, exact or full")
+            raise InputError("y", f"the same parameter as x ({self.x.name})", "two different")
+        for axis in (self.x, self.y):
+            if axis.name not in space:
+                raise InputError(axis.name, "not a parameter of this model", ", ".join(space.names))
+        object.__setattr__(self, "choices", self.model.choices(self.choices))
+        fixed = space.validate(self.fixed)  # unknown names and ranges: the space's message
+        object.__setattr__(self, "fixed", {k: float(v) for k, v in fixed.items()})
         if not (0 < self.rtol < 1e-3):
-            raise InputError("--rtol", f"got {self.rtol!r}", "0 < rtol < 1e-3")
+            raise InputError("rtol", f"got {self.rtol!r}", "0 < rtol < 1e-3")
         if not (1 <= self.chunk_size <= 1_000_000):
-            raise InputError("--chunk", f"got {self.chunk_size}", "1 to 1000000 points")
-        lat = self.values("latitude")
-        if np.any(np.abs(lat) >= np.pi / 2) or (self.form != "full" and np.any(np.abs(lat) < 1e-6)):
+            raise InputError("chunk_size", f"got {self.chunk_size}", "1 to 1000000 points")
+        if self.n_points > self.max_points:
             raise InputError(
-                "latitude",
-                f"range {np.degrees(lat.min()):.6g}..{np.degrees(lat.max()):.6g} deg",
-                "0 < |latitude| < 90 deg (latitude 0 only with --form full)",
+                "max_points",
+                f"the chart has {self.n_points:,} points, more than {self.max_points:,}",
+                f"at most {self.max_points:,} points",
+                "Use fewer points per axis, or raise the limit explicitly",
             )
-        for name in ("circulation-period", "Pl", "s", "2B"):
-            if np.any(self.values(name) <= 0):
-                raise InputError(name, "not all values are > 0", f"{name} > 0")
-        if np.any(self.values("speed") < 0):
-            raise InputError("speed", "negative values", "speed >= 0")
+        # cross-parameter conditions over the whole plane: the corners and edges decide
+        self.model.check(self._plane_samples(), **self.choices)
+
+    def _plane_samples(self) -> dict[str, np.ndarray]:
+        """Every x value with every y value's extremes and vice versa (the plane's edges)."""
+        xs, ys = self.x.values, self.y.values
+        ex = np.concatenate([xs, xs, np.full(ys.size, xs[0]), np.full(ys.size, xs[-1])])
+        ey = np.concatenate([np.full(xs.size, ys[0]), np.full(xs.size, ys[-1]), ys, ys])
+        return self._points(ex, ey)
 
     # ------------------------------------------------------------------------------------
     @property
@@ -121,13 +136,25 @@ class TwoRotorChart:
     def n_points(self) -> int:
         return self.shape[0] * self.shape[1]
 
+    @property
+    def reciprocal(self) -> bool:
+        return bool(self.model.reciprocal)
+
+    @property
+    def verdict_enum(self):
+        """The verdict of this chart: Lyapunov's (3.8) or the general one."""
+        return ReciprocalVerdict if self.reciprocal else FloquetVerdict
+
+    def fixed_value(self, name: str) -> float:
+        return float(self.fixed.get(name, self.model.space[name].default))
+
     def values(self, name: str) -> np.ndarray:
         """All values a parameter takes in the chart (SI)."""
         if name == self.x.name:
             return self.x.values
         if name == self.y.name:
             return self.y.values
-        return np.atleast_1d(self.fixed.get(name, DEFAULTS[name]))
+        return np.atleast_1d(self.fixed_value(name))
 
     def chunks(self) -> list[tuple[int, int]]:
         n, c = self.n_points, self.chunk_size
@@ -136,13 +163,13 @@ class TwoRotorChart:
     def describe(self) -> dict:
         """Everything that determines the results (the key of a work directory)."""
         fixed = {
-            k: float(self.fixed.get(k, DEFAULTS[k]))
-            for k in PARAMETERS
-            if k not in (self.x.name, self.y.name)
+            p.name: self.fixed_value(p.name)
+            for p in self.model.space
+            if p.name not in (self.x.name, self.y.name)
         }
         return {
-            "model": "two-rotor gyrocompass, Koshlyakov 1959",
-            "form": self.form,
+            "model": self.model.title,
+            **self.choices,
             "rtol": self.rtol,
             "chunk_size": self.chunk_size,
             "x": {**self.x.describe(), "si": self.x.values.tolist()},
@@ -162,56 +189,78 @@ class TwoRotorChart:
         """SI parameter values at arbitrary flat indices (row-major over (y, x))."""
         idx = np.asarray(flat_index, dtype=np.int64)
         iy, ix = np.divmod(idx, self.shape[1])
+        return self._points(self.x.values[ix], self.y.values[iy])
+
+    def _points(self, xs: np.ndarray, ys: np.ndarray) -> dict[str, np.ndarray]:
         out = {}
-        for name in PARAMETERS:
-            if name == self.x.name:
-                out[name] = self.x.values[ix]
-            elif name == self.y.name:
-                out[name] = self.y.values[iy]
+        for p in self.model.space:
+            if p.name == self.x.name:
+                out[p.name] = xs
+            elif p.name == self.y.name:
+                out[p.name] = ys
             else:
-                out[name] = np.full(idx.size, float(self.fixed.get(name, DEFAULTS[name])))
+                out[p.name] = np.full(xs.size, self.fixed_value(p.name))
         return out
 
+    def reference_mark(self) -> tuple[float, float] | None:
+        """The model's reference point in display units, where the chart's plane holds it
+        (every fixed parameter at its reference value, both axes having one)."""
+        ref = self.model.reference
+        if not ref or self.x.name not in ref or self.y.name not in ref:
+            return None
+        for name, v in ref.items():
+            if name not in (self.x.name, self.y.name) and not np.isclose(
+                self.fixed_value(name), v, rtol=1e-12, atol=0
+            ):
+                return None
+        return (
+            float(self.x.parameter.to_display(ref[self.x.name])),
+            float(self.y.parameter.to_display(ref[self.y.name])),
+        )
 
-def evaluate_chunk(chart: TwoRotorChart, start: int, stop: int) -> dict[str, np.ndarray]:
+
+def evaluate_chunk(chart: Chart, start: int, stop: int) -> dict[str, np.ndarray]:
     """Floquet analysis of the chart points ``start..stop-1`` as one batch (pure function)."""
     return evaluate_points(chart, np.arange(start, stop))
 
 
-def evaluate_points(chart: TwoRotorChart, flat_index: np.ndarray) -> dict[str, np.ndarray]:
+def evaluate_points(chart: Chart, flat_index: np.ndarray) -> dict[str, np.ndarray]:
     """Floquet analysis of the chart points at the given flat indices, as one batch."""
     p = chart.parameters_at(flat_index)
-    compass = TwoRotorGyrocompass(p["Pl"], p["s"], p["2B"], EARTH)
-    motion = Maneuver.circulation(
-        p["latitude"], p["speed"], p["circulation-period"], p["initial-course"]
-    )
     with warnings.catch_warnings():
         # tuning and mu warnings are per chart, reported once by the caller
         warnings.simplefilter("ignore", GyrodynWarning)
-        sol = solve_floquet(two_rotor_system(compass, motion, chart.form), rtol=chart.rtol)
+        sol = solve_floquet(chart.model.system(p, **chart.choices), rtol=chart.rtol)
     log_rho = sol.log_multipliers[..., 0].real  # finite also where |rho| overflows
     ok = sol.monodromy.status == MonodromyStatus.OK.code
     with np.errstate(over="ignore"):
         rho = np.exp(log_rho)
+    verdict = sol.verdict if chart.reciprocal else sol.general_verdict
     out = {
         "A1": np.where(ok, sol.A1, np.nan),
         "A2": np.where(ok, sol.A2, np.nan),
         "max_abs_rho": np.where(ok, rho, np.nan),
         "log_max_abs_rho": np.where(ok, log_rho, np.nan),
         "growth_rate": np.where(ok, sol.growth_rate, np.nan),
-        "verdict": np.where(ok, sol.verdict, -1),
+        "verdict": np.where(ok, verdict, -1),
         "general_verdict": np.where(ok, sol.general_verdict, -1),
         "status": sol.monodromy.status,
         "error_estimate": sol.monodromy.error_estimate,
     }
-    return {k: np.asarray(v, dtype=FIELDS[k]).reshape(-1) for k, v in out.items()}
+    n = np.size(flat_index)
+    return {
+        k: np.broadcast_to(np.asarray(v, dtype=FIELDS[k]), np.shape(v)).reshape(-1)
+        if np.size(v) == n
+        else np.broadcast_to(np.asarray(v, dtype=FIELDS[k]), (n,)).copy()
+        for k, v in out.items()
+    }
 
 
 def _chunk_path(workdir: Path, k: int) -> Path:
     return workdir / f"chunk_{k:06d}.npz"
 
 
-def _prepare_workdir(chart: TwoRotorChart, workdir: Path) -> None:
+def _prepare_workdir(chart: Chart, workdir: Path) -> None:
     workdir.mkdir(parents=True, exist_ok=True)
     spec = workdir / "chart.json"
     key = chart.key()
@@ -235,7 +284,7 @@ def _save(path: Path, result: dict) -> None:
 
 
 def run_chart(
-    chart: TwoRotorChart,
+    chart: Chart,
     workdir: str | Path,
     *,
     client=None,
@@ -285,7 +334,7 @@ def run_chart(
 _SLAB_POINTS = 1 << 18
 
 
-def assemble(chart: TwoRotorChart, workdir: str | Path, *, lazy: bool = False):
+def assemble(chart: Chart, workdir: str | Path, *, lazy: bool = False):
     """The chart as an ``xarray.Dataset`` from its chunk files.
 
     ``lazy=True``: the variables are dask arrays that read the chunk files when computed, so
@@ -321,7 +370,7 @@ def assemble(chart: TwoRotorChart, workdir: str | Path, *, lazy: bool = False):
     return _dataset(chart, grid)
 
 
-def _read_rows(chart: TwoRotorChart, workdir: Path, r0: int, r1: int) -> dict[str, np.ndarray]:
+def _read_rows(chart: Chart, workdir: Path, r0: int, r1: int) -> dict[str, np.ndarray]:
     """Rows ``r0..r1-1`` of every field, from the chunk files that overlap them."""
     nx = chart.shape[1]
     a, b = r0 * nx, r1 * nx
@@ -346,12 +395,15 @@ def write_netcdf(ds, path: str | Path) -> None:
 
     path = Path(path)
     tmp = path.with_name(path.name + ".tmp")
-    with dask.config.set(scheduler="synchronous"):  # one block in memory at a time
-        ds.to_netcdf(tmp, engine="netcdf4")
-    os.replace(tmp, path)
+    try:
+        with dask.config.set(scheduler="synchronous"):  # one block in memory at a time
+            ds.to_netcdf(tmp, engine="netcdf4")
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)  # a failed write leaves no half-written file behind
 
 
-def _dataset(chart: TwoRotorChart, grid: dict[str, np.ndarray]):
+def _dataset(chart: Chart, grid: dict[str, np.ndarray]):
     """The Dataset of a chart from its per-point arrays of shape (ny, nx)."""
     import xarray as xr
 
@@ -369,7 +421,11 @@ def _dataset(chart: TwoRotorChart, grid: dict[str, np.ndarray]):
     else:
         krein, plus, minus = boundary_margins(flat["A1"], flat["A2"])
         distance = boundary_distance(flat["A1"], flat["A2"])
-    verdict_names = [v.name for v in ReciprocalVerdict]
+    verdict_names = [v.name for v in chart.verdict_enum]
+    verdict_long = (
+        "Lyapunov verdict (3.8)" if chart.reciprocal
+        else "Floquet verdict (multipliers, Krein signatures)"
+    )  # fmt: skip
     data_vars = {
         "A1": (dims, flat["A1"].reshape(ny, nx), {"long_name": "Lyapunov's A1 (3.9)"}),
         "A2": (dims, flat["A2"].reshape(ny, nx), {"long_name": "Lyapunov's A2 (3.10)"}),
@@ -378,7 +434,7 @@ def _dataset(chart: TwoRotorChart, grid: dict[str, np.ndarray]):
         "growth_rate": (dims, flat["growth_rate"].reshape(ny, nx), {"units": "1/s", "long_name": "max log|rho| / T"}),
         "verdict": (
             dims, flat["verdict"].reshape(ny, nx),
-            {"long_name": "Lyapunov verdict (3.8)", "flag_values": list(range(len(verdict_names))),
+            {"long_name": verdict_long, "flag_values": list(range(len(verdict_names))),
              "flag_meanings": " ".join(verdict_names), "missing_value": -1},
         ),
         "general_verdict": (
@@ -398,25 +454,34 @@ def _dataset(chart: TwoRotorChart, grid: dict[str, np.ndarray]):
         "margin_minus_one": (dims, minus.reshape(ny, nx), {"long_name": "A2 + 2 - 2 A1: rho = -1 boundary"}),
         "boundary_distance": (dims, distance.reshape(ny, nx), {"long_name": "signed distance in (A1, A2) to the boundary of (3.8), > 0 inside"}),
     }  # fmt: skip
+    if not chart.reciprocal:  # Lyapunov's invariants and margins exist for (3.8) only
+        for name in ("A1", "A2", "margin_krein", "margin_plus_one", "margin_minus_one",
+                     "boundary_distance"):  # fmt: skip
+            del data_vars[name]
     for _, _, var_attrs in data_vars.values():
         if "flag_values" not in var_attrs:  # CF: flag variables carry meanings, not units
             var_attrs.setdefault("units", "1")
     coords = {
-        "x": ("x", chart.x.display, {"units": chart.x.parameter.display_unit,
+        "x": ("x", chart.x.display, {"units": chart.x.parameter.unit,
                                      "long_name": chart.x.parameter.long_name,
                                      "parameter": chart.x.name}),
-        "y": ("y", chart.y.display, {"units": chart.y.parameter.display_unit,
+        "y": ("y", chart.y.display, {"units": chart.y.parameter.unit,
                                      "long_name": chart.y.parameter.long_name,
                                      "parameter": chart.y.name}),
     }  # fmt: skip
     desc = chart.describe()
+    criterion = (
+        "Lyapunov's criterion (3.8) on the monodromy matrix" if chart.reciprocal
+        else "multipliers of the monodromy matrix and their Krein signatures"
+    )  # fmt: skip
     attrs = {
         "model": desc["model"],
-        "form": chart.form,
+        "model_name": chart.model.name,
+        **chart.choices,
         "rtol": chart.rtol,
         "chunk_size": chart.chunk_size,
         "chart_key": chart.key(),
         "fixed_parameters_si": json.dumps(desc["fixed_si"]),
-        "source": "Koshlyakov 1959, Lyapunov's criterion (3.8) on the monodromy matrix",
+        "source": f"{chart.model.source}, {criterion}" if chart.model.source else criterion,
     }
     return xr.Dataset(data_vars, coords=coords, attrs=attrs)

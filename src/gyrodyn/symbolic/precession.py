@@ -33,6 +33,7 @@ from functools import cached_property
 
 import sympy as sp
 
+from gyrodyn.errors import InputError
 from gyrodyn.symbolic.frames import AXES, RotationSequence, cross, dot
 from gyrodyn.symbolic.simplify import trig_canonical
 
@@ -99,10 +100,16 @@ class PrecessionSystem:
 
     def __post_init__(self) -> None:
         if len(self.coordinates) != len(self.velocities):
-            raise ValueError("coordinates and velocities must pair up one to one")
+            raise InputError(
+                "velocities",
+                f"{len(self.velocities)} velocities for {len(self.coordinates)} coordinates",
+                "one velocity per coordinate",
+            )
         unknown = [a for _, a in self.rotation.steps if a not in self.coordinates]
         if unknown:
-            raise ValueError(f"rotation angles {unknown} are not among the coordinates")
+            raise InputError(
+                "rotation", f"angles {unknown} are not among the coordinates", "coordinates"
+            )
 
     def time_derivative(self, expr: sp.Expr) -> sp.Expr:
         """Total time derivative of ``expr(q, prescribed(t), t)`` along the motion."""
@@ -179,9 +186,12 @@ def _check_casing(system: PrecessionSystem, gyro: Gyro, index: int) -> None:
     moved = sp.Matrix([system.time_derivative(c) for c in gyro.axis])
     mismatch = [trig_canonical(c) for c in moved - cross(rate, gyro.axis)]
     if any(c != 0 for c in mismatch):
-        raise ValueError(
-            f"gyro {index}: d(axis)/dt in the body is {list(moved)}, but the casing rotation "
-            f"{list(rate)} gives {list(cross(rate, gyro.axis))}: fix casing_axis or casing_rate"
+        raise InputError(
+            f"gyros[{index}]",
+            f"d(axis)/dt in the body is {list(moved)}, but the casing rotation "
+            f"{list(rate)} gives {list(cross(rate, gyro.axis))}",
+            "a spin axis that moves in the body as its casing turns",
+            "Fix casing_axis or casing_rate",
         )
 
 

@@ -23,6 +23,8 @@ from dataclasses import dataclass
 
 from flint import acb_mat, arb, arb_mat
 
+from gyrodyn.errors import InputError
+
 __all__ = [
     "Certificate",
     "Verdict",
@@ -79,7 +81,9 @@ class Certificate:
 def reciprocal_invariants_ball(M: arb_mat) -> tuple[arb, arb]:
     """``A1 = -tr M``, ``A2 = sum of principal 2x2 minors``, Koshlyakov 1959 (3.9)-(3.10)."""
     if (M.nrows(), M.ncols()) != (4, 4):
-        raise ValueError(f"a 4x4 matrix is needed, got {M.nrows()}x{M.ncols()}")
+        raise InputError(
+            "M", f"a {M.nrows()}x{M.ncols()} matrix", "a 4x4 matrix (Lyapunov's (3.8))"
+        )
     A1 = -(M[0, 0] + M[1, 1] + M[2, 2] + M[3, 3])
     A2 = arb(0)
     for i in range(4):

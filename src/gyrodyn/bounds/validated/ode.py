@@ -92,7 +92,7 @@ from dataclasses import dataclass
 import numpy as np
 from flint import arb, arb_mat, arb_poly, arb_series, ctx
 
-from gyrodyn.errors import GyrodynWarning, InputError
+from gyrodyn.errors import GyrodynWarning, InputError, NumericalError
 
 __all__ = [
     "EnclosureError",
@@ -121,7 +121,7 @@ class TargetWidthWarning(GyrodynWarning):
     """``target_width`` was not reached even at ``max_prec`` (the enclosure is still valid)."""
 
 
-class EnclosureError(InputError):
+class EnclosureError(NumericalError):
     """No enclosure could be proved up to ``t1``.
 
     Attributes
@@ -145,11 +145,9 @@ class EnclosureError(InputError):
         self.status = status
         self.t_reached = t_reached
         self.reached = reached
+        self.problem = problem
         super().__init__(
-            "t1",
-            f"{status.value}: {problem} (enclosure proved up to t = {t_reached!r})",
-            "an interval [t0, t1] on which the solution exists and stays bounded",
-            hint,
+            f"{status.value}: {problem} (enclosure proved up to t = {t_reached!r})", hint
         )
 
 

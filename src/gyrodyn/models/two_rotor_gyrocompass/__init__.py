@@ -1,0 +1,132 @@
+"""Two-rotor gyrocompass on a manoeuvring ship (Koshlyakov 1959).
+
+State and forms
+---------------
+``form="full"``: equations (1.2) of perturbed motion, exact for any parameters, written in
+the variables ``y = (V alpha, beta, gamma, 2B sin(eps0) delta)`` so that no derivative of
+V(t) or eps0(t) is needed (the system integrated is in ``z = (y1 / (R u cos phi0), beta,
+gamma, y4 / (2B sin phi0))``, the scaling of (2.1) at the initial latitude)::
+
+    y1' = g beta + (g / Pl) Omega y4
+    beta' = -y1 / R + Omega gamma
+    gamma' = -Omega beta - s / (2B sin eps0)^2 y4
+    y4' = Pl gamma - (Pl / g) Omega y1
+
+with cos(eps0) = Pl V / (2Bg) (1.1) and Omega(t) of (1.3).
+
+``form="exact"``: the transformed equations (2.3) in ``x = (x1, x2, x3, x4)`` of (2.1),
+exact when the tuning (2.2) ``2Bg = Pl R u`` holds, with p^2(t) from (2.4), (3.4) and
+Omega(t) from (3.5)/(4.2). The printed (2.3) has ``tg(phi)`` in the x4-equation; the
+derivation from (1.2), as well as (3.7) and (4.5), give ``ctg(phi)``, which is used.
+
+``form="simplified"``: the high-latitude form (4.5): p constant with sin(eps0) = sin(phi)
+(4.4) and Omega = a_N / (R u cos(phi)) (4.3), i.e. ``-mu omega sin(omega t)`` on the
+circulation started North.
+
+Coefficients and simulation
+---------------------------
+:func:`two_rotor_coefficients` builds A(t) of any form on any manoeuvre, periodic or not;
+:func:`two_rotor_system` wraps it for Floquet analysis of a periodic one, and
+:func:`simulate_two_rotor` integrates the perturbed motion ``x' = A(t) x`` along a voyage
+(:class:`TwoRotorTrajectory`).
+
+Hamiltonian structure
+---------------------
+For every Omega(t) and p(t) the matrices of both (1.2) and (2.3) satisfy
+``A^T J + J A = 0`` with the constant ``J`` of :func:`symplectic_form_tuned` /
+:func:`symplectic_form_full`, so M^T J M = J and the characteristic equation of the
+monodromy matrix is reciprocal for every periodic manoeuvre, not only for the even
+coefficients of sect. 3.
+
+Submodules
+----------
+- :mod:`~gyrodyn.models.two_rotor_gyrocompass.formulas`: the formulas of A(t) written once,
+  generic over the number type (floats and NumPy arrays, or python-flint balls and series
+  through a :class:`~gyrodyn.models.two_rotor_gyrocompass.formulas.MathNamespace`): the
+  model below evaluates them in NumPy, :mod:`gyrodyn.analysis.certify` in ball arithmetic.
+- :mod:`~gyrodyn.models.two_rotor_gyrocompass.compass`: :class:`TwoRotorGyrocompass` (the
+  parameters, SI), :data:`PAPER_POINT`, :data:`GRAM_FORCE_CM_N_M`, the tolerances of the
+  transformed forms and the latitude check of (2.1).
+- :mod:`~gyrodyn.models.two_rotor_gyrocompass.equations`: the coefficient matrices
+  (:func:`tuned_matrix`, :func:`omega_coupling`, :func:`full_matrix`), their symplectic forms,
+  :func:`energy_weights`, the characteristic equation (2.5) and its stability test, the
+  critical speed (4.12).
+- :mod:`~gyrodyn.models.two_rotor_gyrocompass.high_latitude`: :class:`HighLatitudeCompass`
+  (the form (4.5) from its own parameters) and its :class:`FirstApproximation`.
+- :mod:`~gyrodyn.models.two_rotor_gyrocompass.coefficients`: :class:`TwoRotorCoefficients`,
+  :func:`two_rotor_coefficients` (A(t) of any form on any manoeuvre), :func:`two_rotor_system`.
+- :mod:`~gyrodyn.models.two_rotor_gyrocompass.space`: :data:`TWO_ROTOR_SPACE`, the compass's
+  and its circulation's parameters declared once, and :data:`TWO_ROTOR`, the compass on
+  successive circulations as a periodic model (``gyrodyn chart``, ``floquet``, ``certify``).
+- :mod:`~gyrodyn.models.two_rotor_gyrocompass.simulation`: :func:`simulate_two_rotor`,
+  :class:`TwoRotorTrajectory`, :class:`TwoRotorStatus`, :data:`DEVIATION_NAMES`.
+
+Each imports only those above it in this list; every name is re-exported here.
+"""
+
+from __future__ import annotations
+
+from gyrodyn.models.two_rotor_gyrocompass.coefficients import (
+    TwoRotorCoefficients,
+    two_rotor_coefficients,
+    two_rotor_system,
+)
+from gyrodyn.models.two_rotor_gyrocompass.compass import GRAM_FORCE_CM_N_M as GRAM_FORCE_CM_N_M
+from gyrodyn.models.two_rotor_gyrocompass.compass import (
+    PAPER_POINT,
+    Form,
+    TwoRotorGyrocompass,
+)
+from gyrodyn.models.two_rotor_gyrocompass.equations import (
+    characteristic_coefficients_constant,
+    critical_speed_m_s,
+    energy_weights,
+    full_matrix,
+    symplectic_form_full,
+    symplectic_form_tuned,
+    tuned_matrix,
+)
+from gyrodyn.models.two_rotor_gyrocompass.equations import (
+    constant_coefficient_stable as constant_coefficient_stable,
+)
+from gyrodyn.models.two_rotor_gyrocompass.equations import omega_coupling as omega_coupling
+from gyrodyn.models.two_rotor_gyrocompass.high_latitude import (
+    FirstApproximation,
+    HighLatitudeCompass,
+)
+from gyrodyn.models.two_rotor_gyrocompass.simulation import (
+    DEVIATION_LONG_NAMES as DEVIATION_LONG_NAMES,
+)
+from gyrodyn.models.two_rotor_gyrocompass.simulation import (
+    DEVIATION_NAMES,
+    TwoRotorStatus,
+    TwoRotorTrajectory,
+    simulate_two_rotor,
+)
+from gyrodyn.models.two_rotor_gyrocompass.space import TWO_ROTOR as TWO_ROTOR
+from gyrodyn.models.two_rotor_gyrocompass.space import TWO_ROTOR_SPACE as TWO_ROTOR_SPACE
+
+# The names of ``gyrodyn.models`` (its test compares the lists); GRAM_FORCE_CM_N_M,
+# DEVIATION_LONG_NAMES, omega_coupling and constant_coefficient_stable are importable from
+# here too, as they were from the single module, but stay out of the flattened namespace.
+__all__ = [
+    "DEVIATION_NAMES",
+    "PAPER_POINT",
+    "FirstApproximation",
+    "Form",
+    "HighLatitudeCompass",
+    "TwoRotorCoefficients",
+    "TwoRotorGyrocompass",
+    "TwoRotorStatus",
+    "TwoRotorTrajectory",
+    "characteristic_coefficients_constant",
+    "critical_speed_m_s",
+    "energy_weights",
+    "full_matrix",
+    "simulate_two_rotor",
+    "symplectic_form_full",
+    "symplectic_form_tuned",
+    "tuned_matrix",
+    "two_rotor_coefficients",
+    "two_rotor_system",
+]

@@ -1,0 +1,84 @@
+"""A periodic model: a family of linear periodic systems over a parameter space.
+
+Everything generic (``gyrodyn chart MODEL``, ``gyrodyn floquet MODEL``, ``gyrodyn models``)
+works on this contract and knows no instrument.
+
+Contract of :class:`PeriodicModel`:
+
+1. ``name`` is the command-line name (``gyrodyn chart two-rotor``), ``title`` one line for
+   reports and chart files, ``source`` the paper or file it comes from.
+2. ``space`` is the model's :class:`~gyrodyn.parameters.ParameterSpace`: every parameter's
+   unit, default, range and doc, and the discrete choices (``form``).
+3. ``system(params, **choices)`` builds one batched
+   :class:`~gyrodyn.stability.floquet.LinearPeriodicSystem` for arrays of parameter points:
+   ``params`` maps every parameter name to an SI array, all of one shape, each already inside
+   its range (:meth:`ParameterSpace.point`). It never loops over points.
+4. ``check(params, **choices)`` raises :class:`~gyrodyn.errors.InputError`, naming a
+   parameter, for conditions that involve several parameters or a choice (the latitude 0 is
+   singular for some forms only); the per-parameter ranges are the space's.
+5. ``reciprocal`` says whether the characteristic equation is reciprocal at every point
+   (Hamiltonian): Lyapunov's criterion (3.8) is then the verdict, else the general one.
+6. ``reference`` is a named operating point in SI (the paper's) or ``None``; charts mark it
+   when every fixed parameter is at it.
+7. ``overlays(x, y, fixed, **choices)`` may return curves to draw on a chart, as
+   ``(label, xs, ys)`` in the axes' display units (e.g. a limit from the paper).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+from numpy.typing import NDArray
+
+from gyrodyn.parameters import ParameterSpace
+from gyrodyn.stability.floquet import LinearPeriodicSystem
+
+__all__ = ["PeriodicModel"]
+
+
+class PeriodicModel:
+    """Base class of the models that ``chart`` and ``floquet`` accept (see the module's contract)."""
+
+    name: str = ""
+    title: str = ""
+    source: str = ""
+    space: ParameterSpace
+    reciprocal: bool = False
+    reference: Mapping[str, float] | None = None
+    reference_label: str = "operating point"
+
+    def system(self, params: Mapping[str, NDArray], **choices: str) -> LinearPeriodicSystem:
+        raise NotImplementedError
+
+    def check(self, params: Mapping[str, NDArray], **choices: str) -> None:
+        """Cross-parameter conditions (none by default)."""
+
+    def overlays(self, x, y, fixed: Mapping[str, float], **choices: str) -> list:
+        """Curves to draw on a chart of axes ``x``, ``y`` (none by default)."""
+        return []
+
+    def choices(self, given: Mapping[str, str] | None = None) -> dict[str, str]:
+        """The discrete choices, defaults filled in and each checked."""
+        given = dict(given or {})
+        out = {}
+        for c in self.space.choices:
+            out[c.name] = c.check(given.pop(c.name, c.default))
+        if given:
+            from gyrodyn.errors import InputError
+
+            raise InputError(
+                next(iter(given)),
+                "not an option of this model",
+                ", ".join(c.name for c in self.space.choices) or "none",
+            )
+        return out
+
+    def describe(self) -> dict:
+        """JSON: name, title, source, reciprocal, the parameter space."""
+        return {
+            "name": self.name,
+            "title": self.title,
+            "source": self.source,
+            "reciprocal": self.reciprocal,
+            **self.space.describe(),
+        }
