@@ -173,6 +173,15 @@ def test_importing_one_model_does_not_import_the_others():
     assert "gyrodyn.models.gimbal_gyroscope" not in modules
 
 
+def test_the_command_line_builds_its_options_without_the_numerics():
+    """Every command's options come from the models' parameter spaces, which import neither
+    the integrators nor pint: ``gyrodyn --help`` stays fast."""
+    modules = _fresh_modules("import gyrodyn.cli.main")
+    assert _heavy(modules) == []
+    slow = ("pint", "scipy", "numba", "flint")
+    assert sorted(m for m in modules if m.split(".")[0] in slow) == []
+
+
 def _public_modules() -> list[str]:
     names = ["gyrodyn"]
     for info in pkgutil.walk_packages([str(SRC)], prefix="gyrodyn."):

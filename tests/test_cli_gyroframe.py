@@ -79,8 +79,8 @@ def test_simulate_scenario_file(tmp_path):
     [
         (["--speed", "600kn", "--latitude", "0deg"], "too fast"),
         (["--beta0", "90deg"], "gimbal lock"),
-        (["--H", "-1 N*m*s"], "H (gyro"),
-        (["--mass", "0 kg"], "m (mass"),
+        (["--H", "-1 N*m*s"], "--H: -1 N*m*s is outside its range; allowed: H > 0 N*m*s"),
+        (["--mass", "0 kg"], "--mass: 0 kg is outside its range; allowed: mass > 0 kg"),
         (["--arm", "3 kg"], "--arm"),
         (["--latitude", "90deg"], "latitude"),
         (["--format", "xls"], "--format"),

@@ -49,7 +49,7 @@ def test_example_runs_with_the_gyroframe(path, tmp_path):
     res = CliRunner().invoke(
         app,
         ["simulate", "gyroframe", "--scenario", str(path), "--duration", f"{duration}s",
-         "--beta0", "0.05deg", "--damping", "0.5", "--rtol", "1e-8", "--out", str(tmp_path),
+         "--beta0", "0.05deg", "--damping", "0.5 N*m*s", "--rtol", "1e-8", "--out", str(tmp_path),
          "--json"],
     )  # fmt: skip
     assert res.exit_code == 0, res.output

@@ -130,7 +130,7 @@ def test_verdict_against_merkin_limit():
     (|rho| - 1 ~ 1e-4 per period) because the design law (5.1) keeps the level motion exact
     for any v(t), omega(t): only parametric terms reach the perturbations.
     """
-    from gyrodyn.analysis.gyroframe import turn_rate_limits
+    from gyrodyn.models.gyroframe_turns import turn_rate_limits
 
     lat = math.radians(60.0)
     frame = Gyroframe()
@@ -205,14 +205,3 @@ def test_chart_runs(tmp_path):
     ds = run_chart(chart, tmp_path / "parts")
     assert ds["verdict"].shape == (3, 4)
     assert np.all(ds["verdict"].values == FloquetVerdict.NEUTRAL_SIMPLE.code)
-
-
-def test_overlay_limit_equals_analysis():
-    from gyrodyn.analysis.gyroframe import turn_rate_limits
-    from gyrodyn.models.gyroframe_circulation import _port_turn_rate_limit
-
-    v = np.array([5.0, 20.0, 40.0]) * KN
-    lat = math.radians(60.0)
-    np.testing.assert_allclose(
-        _port_turn_rate_limit(Gyroframe(), lat, v), turn_rate_limits(Gyroframe(), lat, v).port_rad_s
-    )

@@ -15,7 +15,6 @@ import re
 import numpy as np
 import pytest
 
-from gyrodyn.analysis.gyroframe import trihedron_rate_on_turn, turn_rate_limits
 from gyrodyn.constants.earth import EARTH
 from gyrodyn.errors import InputError
 from gyrodyn.models._generated import gyroframe as generated
@@ -25,6 +24,7 @@ from gyrodyn.models.gyroframe import (
     TrihedronMotion,
     simulate_gyroframe,
 )
+from gyrodyn.models.gyroframe_turns import trihedron_rate_on_turn, turn_rate_limits
 from gyrodyn.scenarios.kinematics import gyroframe_trihedron
 from gyrodyn.scenarios.ship import Leg, Maneuver
 
@@ -54,20 +54,21 @@ def _nu(v=V_ABS, frame=FRAME) -> float:
 
 
 @pytest.mark.parametrize(
-    ("name", "label"),
+    ("name", "label", "allowed"),
     [
-        ("H_N_m_s", "H (gyro angular momentum)"),
-        ("mass_kg", "m (mass of the frame)"),
-        ("arm_m", "l (centre of mass below the suspension)"),
-        ("spring_scale", "spring scale kappa"),
+        ("H_N_m_s", "H", "H > 0 N*m*s"),
+        ("mass_kg", "mass", "mass > 0 kg"),
+        ("arm_m", "arm", "arm > 0 mm"),
+        ("spring_scale", "spring scale kappa", "a finite number > 0"),
     ],
 )
 @pytest.mark.parametrize("value", [0.0, -1.0, math.nan, math.inf], ids=["0", "neg", "nan", "inf"])
-def test_non_positive_or_non_finite_parameters_are_refused(name, label, value):
+def test_non_positive_or_non_finite_parameters_are_refused(name, label, allowed, value):
+    """The frame's ranges are its parameter space's (the CLI's --H, --mass, --arm)."""
     with pytest.raises(InputError, match=re.escape(label)) as info:
         Gyroframe(**{name: value})
     assert info.value.parameter == label
-    assert "a finite number > 0" in str(info.value)
+    assert allowed in str(info.value)
 
 
 @pytest.mark.parametrize(
@@ -548,7 +549,7 @@ def test_trihedron_rates_against_differences_along_a_turn():
     assert np.max(np.abs(theta_fd - fixed_latitude)) > 10 * tol
 
 
-# --- Turn-rate limits (analysis.gyroframe) -------------------------------------------------
+# --- Turn-rate limits (models.gyroframe_turns) -------------------------------------------------
 
 
 @pytest.mark.parametrize(("latitude_deg", "speed"), [(45.0, 10.0), (75.0, 10.0), (80.0, 20.0)])

@@ -117,7 +117,7 @@ def test_chart_verdicts_of_a_non_reciprocal_model(tmp_path):
 # ------------------------------------------------------------------- Parameter itself
 def test_ranges_open_closed_and_magnitude():
     lat = TWO_ROTOR_SPACE["latitude"]
-    assert lat.allowed == "|latitude| < 90 deg"
+    assert lat.allowed == "-90 deg < latitude < 90 deg"
     lat.check([-1.5, 0.0, 1.5])
     for bad in (math.pi / 2, -math.pi / 2, math.inf, math.nan):
         with pytest.raises(InputError) as info:
@@ -193,5 +193,5 @@ def test_models_json_lists_every_model_with_its_space():
 def test_markdown_table_of_the_guide():
     table = TWO_ROTOR_SPACE.markdown_table()
     for p in TWO_ROTOR_SPACE:
-        # a table cell escapes the bars of |latitude|
+        # a table cell escapes the bars of |x|
         assert f"`{p.option}`" in table and p.allowed.replace("|", "\\|") in table

@@ -127,11 +127,11 @@ _EXPORTS = {
     "two_rotor_system": "gyrodyn.models.two_rotor_gyrocompass",
     # analysis
     "GimbalDrift": "gyrodyn.analysis.gimbal_drift",
-    "TurnRateLimits": "gyrodyn.analysis.gyroframe",
+    "TurnRateLimits": "gyrodyn.models.gyroframe_turns",
     "TwoRotorFloquet": "gyrodyn.analysis.two_rotor",
     "analyze_gimbal_drift": "gyrodyn.analysis.gimbal_drift",
     "analyze_two_rotor": "gyrodyn.analysis.two_rotor",
-    "turn_rate_limits": "gyrodyn.analysis.gyroframe",
+    "turn_rate_limits": "gyrodyn.models.gyroframe_turns",
     # sweep
     "Axis": "gyrodyn.sweep.grid",
     "Chart": "gyrodyn.sweep.chart",

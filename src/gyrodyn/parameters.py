@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from gyrodyn.errors import InputError
-from gyrodyn.units import KINDS, QuantityKind, parse_quantity, registry
+from gyrodyn.units import KINDS, QuantityKind, display_factor, parse_quantity, registry
 
 __all__ = ["Choice", "Parameter", "ParameterSpace"]
 
@@ -112,7 +112,8 @@ class Parameter:
     def display_text(self, value_si: float) -> str:
         """``"4 min"``: a value in the display unit, as the user may type it back."""
         unit = "" if self.unit in ("", "1", "dimensionless") else f" {self.unit}"
-        return f"{_fmt(float(self.to_display(value_si)))}{unit}"
+        value = float(value_si) * display_factor(self.quantity_kind.si_unit, self.unit)
+        return f"{_fmt(value)}{unit}"
 
     @property
     def default_text(self) -> str:
@@ -133,6 +134,13 @@ class Parameter:
     @property
     def allowed(self) -> str:
         """The range in display units, e.g. ``"0 deg < |latitude| < 90 deg"``."""
+        if self.magnitude and self.upper is not None and not self.lower:
+            # a symmetric range reads better signed: -90 deg < latitude < 90 deg
+            op = "<" if self.upper_open else "<="
+            if self.lower == 0.0 and self.lower_open:
+                return f"0 < |{self.name}| {op} {self.display_text(self.upper)}"
+            hi = self.display_text(self.upper)
+            return f"-{hi} {op} {self.name} {op} {hi}"
         var = f"|{self.name}|" if self.magnitude else self.name
         lo = "" if self.lower is None else self.display_text(self.lower)
         hi = "" if self.upper is None else self.display_text(self.upper)

@@ -9,19 +9,32 @@ convention of the papers and it is stated in every error and docstring that uses
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import lru_cache
-
-import pint
+from typing import TYPE_CHECKING
 
 from gyrodyn.errors import InputError
 
-__all__ = ["KINDS", "QuantityKind", "kind_of_unit", "parse_quantity", "registry"]
+if TYPE_CHECKING:  # pint loads on the first quantity read: `gyrodyn --help` stays fast
+    import pint
+
+__all__ = [
+    "DISPLAY_FACTORS",
+    "KINDS",
+    "QuantityKind",
+    "display_factor",
+    "kind_of_unit",
+    "parse_quantity",
+    "registry",
+]
 
 
 @lru_cache(maxsize=1)
 def registry() -> pint.UnitRegistry:
     """The package's single unit registry."""
+    import pint
+
     return pint.UnitRegistry()
 
 
@@ -56,6 +69,29 @@ KINDS: dict[str, QuantityKind] = {
 }
 
 
+#: SI -> display-unit factors of the units the built-in models show, so that texts such as
+#: ``--help``'s defaults need no pint (which takes half a second to load); any other pair goes
+#: through pint. ``tests/test_parameter_spaces.py`` checks every factor against pint.
+DISPLAY_FACTORS: dict[tuple[str, str], float] = {
+    ("radian", "deg"): 180.0 / math.pi,
+    ("meter / second", "kn"): 3600.0 / 1852.0,
+    ("second", "min"): 1.0 / 60.0,
+    ("newton * meter", "gf*cm"): 1.0 / 9.80665e-5,
+    ("newton * meter * second", "gf*cm*s"): 1.0 / 9.80665e-5,
+    ("newton * meter * second", "N*m*s"): 1.0,
+    ("kilogram", "kg"): 1.0,
+    ("meter", "mm"): 1e3,
+    ("dimensionless", ""): 1.0,
+}
+
+
+def display_factor(si_unit: str, unit: str) -> float:
+    """The factor that turns a value in ``si_unit`` into ``unit`` (for texts, not data)."""
+    if si_unit == unit or (si_unit, unit) in DISPLAY_FACTORS:
+        return DISPLAY_FACTORS.get((si_unit, unit), 1.0)
+    return float(registry().Quantity(1.0, si_unit).to(unit).magnitude)
+
+
 def kind_of_unit(unit: str) -> QuantityKind:
     """The kind of quantity measured in ``unit`` (pint spelling; ``""`` or ``"1"``: a pure
     number), for parameters that a user declares with their own unit."""
@@ -73,6 +109,8 @@ def kind_of_unit(unit: str) -> QuantityKind:
 
 def _parse_number(text: str | float | int, parameter: str) -> float:
     """A pure number (a ratio, a coefficient): plain digits, or a dimensionless quantity."""
+    import pint
+
     if isinstance(text, int | float):
         return float(text)
     raw = str(text).strip()
@@ -114,6 +152,8 @@ def parse_quantity(text: str | float | int, kind: str | QuantityKind, parameter:
     InputError
         If no unit is given, the text is not a quantity, or its dimension is wrong.
     """
+    import pint
+
     spec = KINDS[kind] if isinstance(kind, str) else kind
     ureg = registry()
     if spec.si_unit == "dimensionless":

@@ -9,9 +9,6 @@ from gyrodyn._lazy import lazy_exports
 _EXPORTS = {
     "GimbalDrift": "gyrodyn.analysis.gimbal_drift",
     "analyze_gimbal_drift": "gyrodyn.analysis.gimbal_drift",
-    "TurnRateLimits": "gyrodyn.analysis.gyroframe",
-    "trihedron_rate_on_turn": "gyrodyn.analysis.gyroframe",
-    "turn_rate_limits": "gyrodyn.analysis.gyroframe",
     "TwoRotorFloquet": "gyrodyn.analysis.two_rotor",
     "analyze_two_rotor": "gyrodyn.analysis.two_rotor",
 }

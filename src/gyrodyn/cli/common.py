@@ -14,20 +14,13 @@ from gyrodyn.errors import GyrodynError, InputError
 
 __all__ = [
     "OPTION_NAMES",
-    "PL_DEFAULT",
-    "S_DEFAULT",
-    "TWO_B_DEFAULT",
-    "PlOption",
     "ScenarioOption",
-    "StiffnessOption",
     "TurnRateOption",
-    "TwoBOption",
     "check_writable",
     "echo_json",
     "fail",
     "json_text",
     "option_name",
-    "parse_compass",
     "parse_range",
     "progress_bar",
     "voyage_from_options",
@@ -35,17 +28,6 @@ __all__ = [
     "write_histories",
 ]
 
-#: The two-rotor compass of Koshlyakov 1959, sect. 4 (g = gram-force, as the paper writes).
-PL_DEFAULT, S_DEFAULT, TWO_B_DEFAULT = "4550 gf*cm", "200 gf*cm", "21e4 gf*cm*s"
-PlOption = Annotated[
-    str, typer.Option("--Pl", help="Pendulous moment (g = gram-force), e.g. '4550 g cm'.")
-]
-StiffnessOption = Annotated[
-    str, typer.Option("--s", help="Spring stiffness, torque per rad, e.g. '200 g cm'.")
-]
-TwoBOption = Annotated[
-    str, typer.Option("--2B", help="Angular momentum of both rotors, e.g. '21e4 g cm s'.")
-]
 ScenarioOption = Annotated[
     Path | None, typer.Option(help="Voyage file (TOML), see examples/. Overrides the flags.")
 ]
@@ -160,22 +142,6 @@ def parse_range(text: str, kind: str, option: str, *, strict: bool = False) -> t
         raise InputError(option, f"{text!r} is {'empty or ' if strict else ''}reversed",
                          "LO < HI" if strict else "LO <= HI")  # fmt: skip
     return lo, hi
-
-
-def parse_compass(Pl: str, s: str, two_B: str):
-    """The ``TwoRotorGyrocompass`` of the --Pl, --s, --2B options (errors name the option)."""
-    from gyrodyn.models.two_rotor_gyrocompass import TwoRotorGyrocompass
-    from gyrodyn.units import parse_quantity
-
-    params = (
-        parse_quantity(Pl, "torque", "--Pl"),
-        parse_quantity(s, "torque", "--s"),
-        parse_quantity(two_B, "angular_momentum", "--2B"),
-    )
-    try:
-        return TwoRotorGyrocompass(*params)
-    except InputError as exc:
-        raise as_option(exc, "--" + exc.parameter.split(" ")[0]) from None
 
 
 def voyage_from_options(

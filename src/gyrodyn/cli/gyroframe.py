@@ -18,7 +18,9 @@ from gyrodyn.cli.common import (
     voyage_from_options,
     write_histories,
 )
+from gyrodyn.cli.spaces import parse_values, space_options
 from gyrodyn.errors import GyrodynError, InputError
+from gyrodyn.models.gyroframe_circulation import GYROFRAME_SPACE
 
 derive_app = typer.Typer(help="Print derived equations (SymPy).", no_args_is_help=True)
 simulate_app = typer.Typer(help="Integrate a model along a voyage.", no_args_is_help=True)
@@ -77,7 +79,12 @@ def derive_gyroframe(
     typer.echo("\n".join(lines))
 
 
+#: The parameters that the voyage (file or flags) gives instead of the space.
+_VOYAGE_GIVES = ("latitude", "speed", "circulation-period", "initial-course")
+
+
 @simulate_app.command("gyroframe")
+@space_options(GYROFRAME_SPACE, exclude=_VOYAGE_GIVES)
 def simulate_gyroframe_cmd(
     scenario: ScenarioOption = None,
     latitude: Annotated[str, typer.Option(help="Start latitude.")] = "60deg",
@@ -85,12 +92,9 @@ def simulate_gyroframe_cmd(
     course: Annotated[str, typer.Option(help="Course (0deg North, 90deg East).")] = "90deg",
     turn_rate: TurnRateOption = "0 deg/s",
     duration: Annotated[str | None, typer.Option(help="Length of the run, e.g. 3h.")] = None,
-    H: Annotated[str, typer.Option("--H", help="Angular momentum of each gyro.")] = "10 N*m*s",
-    mass: Annotated[str, typer.Option(help="Mass of the frame.")] = "10 kg",
-    arm: Annotated[str, typer.Option(help="Centre of mass below the suspension.")] = "3.75 mm",
     damping: Annotated[
-        float, typer.Option(help="Damping (N m s) on all four coordinates (sect. 7).")
-    ] = 0.0,
+        str, typer.Option(help="Damping torque per angular rate on all four coordinates (sect. 7).")
+    ] = "0 N*m*s",
     alpha0: Annotated[str, typer.Option(help="Initial alpha.")] = "0 deg",
     beta0: Annotated[str, typer.Option(help="Initial beta.")] = "0 deg",
     gamma0: Annotated[str, typer.Option(help="Initial gamma.")] = "0 deg",
@@ -101,6 +105,9 @@ def simulate_gyroframe_cmd(
     ] = "netcdf",
     rtol: Annotated[float, typer.Option(help="Integration tolerance.")] = 1e-10,
     as_json: Annotated[bool, typer.Option("--json", help="Print a JSON summary.")] = False,
+    *,
+    values: dict,
+    choices: dict,
 ) -> None:
     """Simulate the gyroframe (Merkin 1961) on a voyage; write time histories and a plot."""
     import numpy as np
@@ -114,12 +121,11 @@ def simulate_gyroframe_cmd(
             raise InputError("--format", f"got {fmt!r}", "netcdf, csv or both")
         if not (0 < rtol < 1e-3):
             raise InputError("--rtol", f"got {rtol!r}", "0 < rtol < 1e-3")
-        frame = Gyroframe(
-            parse_quantity(H, "angular_momentum", "--H"),
-            parse_quantity(mass, "mass", "--mass"),
-            parse_quantity(arm, "length", "--arm"),
-            damping_N_m_s=(damping,) * 4,
-        )
+        p = parse_values(GYROFRAME_SPACE, values)
+        d = parse_quantity(damping, "angular_momentum", "--damping")
+        if not d >= 0:
+            raise InputError("--damping", f"got {damping!r}", "a damping >= 0 N*m*s")
+        frame = Gyroframe(p["H"], p["mass"], p["arm"], damping_N_m_s=(d,) * 4)
         maneuver, total, label, _ = voyage_from_options(
             scenario, latitude, speed, course, turn_rate, default_duration_s=3 * 3600.0
         )

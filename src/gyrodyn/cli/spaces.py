@@ -32,6 +32,7 @@ def space_options(
     ranges: Iterable[str] = (),
     exclude: Iterable[str] = (),
     help_prefix: str = "",
+    with_choices: bool = True,
 ) -> Callable:
     """Decorator: one option per parameter (and choice) of ``space``.
 
@@ -48,6 +49,8 @@ def space_options(
         Parameters the command does not take (e.g. those a voyage file gives).
     help_prefix : str
         Put before every parameter's help text (``"Fixed "``).
+    with_choices : bool
+        Also the space's discrete choices (a command with a choice of its own sets False).
     """
     exclude = set(exclude)
     params = [p for p in space if p.name not in exclude]
@@ -71,7 +74,7 @@ def space_options(
                 )
             )
             names[ident] = ("values", p.name)
-        for c in space.choices:
+        for c in space.choices if with_choices else ():
             ident = _identifier(c.name)
             ann = Annotated[str, typer.Option(c.option, help=f"{c.doc} ({' | '.join(c.values)}).")]
             generated.append(

@@ -10,31 +10,30 @@ import typer
 from rich.console import Console
 
 from gyrodyn.cli.common import (
-    PL_DEFAULT,
-    S_DEFAULT,
-    TWO_B_DEFAULT,
-    PlOption,
     ScenarioOption,
-    StiffnessOption,
     TurnRateOption,
-    TwoBOption,
     as_option,
     check_writable,
     echo_json,
     fail,
-    parse_compass,
     progress_bar,
     voyage_from_options,
     warn,
     write_histories,
 )
 from gyrodyn.cli.gyroframe import simulate_app
+from gyrodyn.cli.spaces import parse_values, space_options
 from gyrodyn.errors import GyrodynError, GyrodynWarning, InputError
+from gyrodyn.models.two_rotor_gyrocompass.space import TWO_ROTOR, TWO_ROTOR_SPACE
 
 __all__ = ["simulate_two_rotor_cmd"]
 
+#: The compass's parameters that the voyage (file or flags) gives instead of the space.
+_VOYAGE_GIVES = ("latitude", "speed", "circulation-period", "initial-course")
+
 
 @simulate_app.command("two-rotor")
+@space_options(TWO_ROTOR_SPACE, exclude=_VOYAGE_GIVES, with_choices=False)
 def simulate_two_rotor_cmd(
     scenario: ScenarioOption = None,
     latitude: Annotated[str, typer.Option(help="Start latitude.")] = "80deg",
@@ -45,9 +44,6 @@ def simulate_two_rotor_cmd(
         str | None,
         typer.Option(help="Length of the run, e.g. 2h (default: the scenario's, or 2h)."),
     ] = None,
-    Pl: PlOption = PL_DEFAULT,
-    s: StiffnessOption = S_DEFAULT,
-    two_B: TwoBOption = TWO_B_DEFAULT,
     form: Annotated[
         str, typer.Option(help="full (1.2), exact (2.3) or simplified (4.5).")
     ] = "full",
@@ -70,6 +66,9 @@ def simulate_two_rotor_cmd(
     ] = "netcdf",
     rtol: Annotated[float, typer.Option(help="Integration tolerance.")] = 1e-10,
     as_json: Annotated[bool, typer.Option("--json", help="Print a JSON summary.")] = False,
+    *,
+    values: dict,
+    choices: dict,
 ) -> None:
     """Simulate the perturbed motion of the two-rotor gyrocompass (Koshlyakov 1959) on a
     voyage: deviations from the moving equilibrium, their energy-norm amplification
@@ -87,7 +86,7 @@ def simulate_two_rotor_cmd(
             raise InputError("--form", f"got {form!r}", "full, exact or simplified")
         if not (0 < rtol < 1e-3):
             raise InputError("--rtol", f"got {rtol!r}", "0 < rtol < 1e-3")
-        compass = parse_compass(Pl, s, two_B)
+        compass = TWO_ROTOR.compass(parse_values(TWO_ROTOR_SPACE, values))
         maneuver, total, label, names = voyage_from_options(
             scenario, latitude, speed, course, turn_rate, default_duration_s=2 * 3600.0
         )

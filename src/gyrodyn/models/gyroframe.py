@@ -19,12 +19,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.integrate import solve_ivp
 
 from gyrodyn.constants.earth import EARTH, Earth
 from gyrodyn.errors import InputError
 from gyrodyn.fields import Quantity, to_dataset
 from gyrodyn.models._generated import gyroframe as _gen
+from gyrodyn.parameters import Parameter
 from gyrodyn.scenarios.kinematics import gyroframe_trihedron
 from gyrodyn.scenarios.ship import Maneuver
 
@@ -42,6 +42,26 @@ STATE_NAMES = ("alpha", "beta", "gamma", "epsilon")
 SINGULAR_TOLERANCE = 1e-6
 #: A simulation stops when |cos(beta)|, |sin(eps)| or |cos(eps)| falls below this.
 EVENT_DISTANCE = 1e-3
+
+_ILLUSTRATIVE = "the reproduction of Merkin 1961 (illustrative frame)"
+
+#: The frame's own parameters, declared once: their ranges check every :class:`Gyroframe`,
+#: and the periodic model's space (``gyroframe_circulation``) lists them.
+FRAME_PARAMETERS = (
+    Parameter(
+        "H", "angular_momentum", "N*m*s", 10.0, "spin angular momentum of each gyro",
+        _ILLUSTRATIVE, lower=0.0, lower_open=True, symbol="H", reason="The gyros spin",
+    ),
+    Parameter(
+        "mass", "mass", "kg", 10.0, "mass of the frame", _ILLUSTRATIVE, lower=0.0,
+        lower_open=True, symbol="m", reason="A mass is positive",
+    ),
+    Parameter(
+        "arm", "length", "mm", 3.75e-3, "centre of mass below the suspension point",
+        _ILLUSTRATIVE, lower=0.0, lower_open=True, symbol="l",
+        reason="The frame is pendulous: the design law (5.1) divides by m l",
+    ),
+)  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -70,23 +90,22 @@ class Gyroframe:
     absolute speeds below 2H/(m l) = 533 m/s, i.e. anywhere on the Earth at ship speeds.
     """
 
-    H_N_m_s: float = 10.0
-    mass_kg: float = 10.0
-    arm_m: float = 3.75e-3
+    H_N_m_s: float = FRAME_PARAMETERS[0].default
+    mass_kg: float = FRAME_PARAMETERS[1].default
+    arm_m: float = FRAME_PARAMETERS[2].default
     spring_scale: float = 1.0
     damping_N_m_s: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
     earth: Earth = field(default=EARTH, repr=False)
 
     def __post_init__(self) -> None:
-        for name, label in (
-            ("H_N_m_s", "H (gyro angular momentum)"),
-            ("mass_kg", "m (mass of the frame)"),
-            ("arm_m", "l (centre of mass below the suspension)"),
-            ("spring_scale", "spring scale kappa"),
-        ):
+        for name, p in zip(("H_N_m_s", "mass_kg", "arm_m"), FRAME_PARAMETERS, strict=True):
             value = getattr(self, name)
-            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
-                raise InputError(label, f"got {value!r}", "a finite number > 0")
+            if not isinstance(value, int | float):
+                raise InputError(p.name, f"got {value!r}", f"a number ({p.allowed})")
+            p.check(value)
+        kappa = self.spring_scale
+        if not (isinstance(kappa, int | float) and math.isfinite(kappa) and kappa > 0):
+            raise InputError("spring scale kappa", f"got {kappa!r}", "a finite number > 0")
         d = tuple(float(x) for x in self.damping_N_m_s)
         if len(d) != 4 or not all(math.isfinite(x) and x >= 0 for x in d):
             raise InputError(
@@ -568,6 +587,8 @@ def simulate_gyroframe(
 
     sets = [(1, "cos"), (3, "sin"), (3, "cos")]
     events = [event(i, k, False) for i, k in sets] + [event(i, k, True) for i, k in sets]
+    from scipy.integrate import solve_ivp  # SciPy loads with the first simulation
+
     sol = solve_ivp(
         rhs, (0.0, duration_s), y0, method=method, t_eval=t_out, rtol=rtol, atol=atol,
         events=events,

@@ -68,7 +68,7 @@ Comparison with Merkin's limit
 ------------------------------
 Merkin's (6.6)-(6.7), ``omega < nu = sqrt(g/R)``, is for constant v and omega. Read
 quasi-statically for a circulation it asks ``max_t |omega(t)| < nu``:
-:func:`~gyrodyn.analysis.gyroframe.turn_rate_limits` gives the slowest such circulation, drawn
+:func:`~gyrodyn.models.gyroframe_turns.turn_rate_limits` gives the slowest such circulation, drawn
 on speed x circulation-period charts (:meth:`GyroframeModel.overlays`).
 """
 
@@ -83,10 +83,11 @@ from numpy.typing import ArrayLike, NDArray
 from gyrodyn.constants.earth import EARTH, Earth
 from gyrodyn.errors import InputError
 from gyrodyn.models._generated import gyroframe as _gen
-from gyrodyn.models.gyroframe import EVENT_DISTANCE, Gyroframe
-from gyrodyn.parameters import Parameter, ParameterSpace
+from gyrodyn.models.gyroframe import FRAME_PARAMETERS
+from gyrodyn.parameters import ParameterSpace
 from gyrodyn.scenarios.kinematics import gyroframe_trihedron
 from gyrodyn.scenarios.ship import Maneuver
+from gyrodyn.scenarios.space import circulation_parameters
 from gyrodyn.stability.floquet import LinearPeriodicSystem
 from gyrodyn.stability.model import PeriodicModel
 
@@ -122,39 +123,8 @@ SYMPLECTIC_FORM = np.array(
 
 GYROFRAME_SPACE = ParameterSpace(
     (
-        Parameter(
-            "latitude", "angle", "deg", REFERENCE_POINT["latitude"], "latitude", _SRC,
-            upper=math.pi / 2, upper_open=True, magnitude=True, symbol="phi",
-            reason="At the pole the meridian, and with it the frame's North, is undefined",
-        ),
-        Parameter(
-            "speed", "speed", "kn", REFERENCE_POINT["speed"], "ship speed", _SRC, lower=0.0,
-            symbol="v_s", reason="A speed is a magnitude; the course gives the direction",
-        ),
-        Parameter(
-            "circulation-period", "time", "min", REFERENCE_POINT["circulation-period"],
-            "circulation period (turn to port)", _SRC, lower=0.0, lower_open=True, symbol="T",
-            reason="The time of one full circle of the ship's turn is positive",
-        ),
-        Parameter(
-            "initial-course", "angle", "deg", REFERENCE_POINT["initial-course"],
-            "course at t = 0 (0 North, 90 deg East)", _SRC, symbol="K0",
-            reason="Any finite angle",
-        ),
-        Parameter(
-            "H", "angular_momentum", "N*m*s", REFERENCE_POINT["H"],
-            "spin angular momentum of each gyro", _SRC, lower=0.0, lower_open=True,
-            symbol="H", reason="The gyros spin",
-        ),
-        Parameter(
-            "mass", "mass", "kg", REFERENCE_POINT["mass"], "mass of the frame", _SRC,
-            lower=0.0, lower_open=True, symbol="m", reason="A mass is positive",
-        ),
-        Parameter(
-            "arm", "length", "mm", REFERENCE_POINT["arm"],
-            "centre of mass below the suspension point", _SRC, lower=0.0, lower_open=True,
-            symbol="l", reason="The frame is pendulous: the design law (5.1) divides by m l",
-        ),
+        *circulation_parameters(REFERENCE_POINT, _SRC),
+        *FRAME_PARAMETERS,
     ),
 )  # fmt: skip
 
@@ -312,6 +282,8 @@ class GyroframeModel(PeriodicModel):
         latitude) the gyro axes are opposed (``cos(eps0) -> 0``, (4.17) singular) and the
         trihedron's turn rate theta' is unbounded.
         """
+        from gyrodyn.models.gyroframe import EVENT_DISTANCE  # SciPy: only when a point is checked
+
         lat = np.abs(np.asarray(params["latitude"], dtype=float))
         v_s = np.asarray(params["speed"], dtype=float)
         H, m, arm = (np.asarray(params[k], dtype=float) for k in ("H", "mass", "arm"))
@@ -349,9 +321,12 @@ class GyroframeModel(PeriodicModel):
 
         For each ship speed, the period ``T = 2 pi / r`` of the slowest turn to port that
         takes |omega(t)| of (4.6) to nu (6.7) on some course
-        (:func:`~gyrodyn.analysis.gyroframe.turn_rate_limits`); shorter periods break the
+        (:func:`~gyrodyn.models.gyroframe_turns.turn_rate_limits`); shorter periods break the
         paper's bound on part of every circle. Only for speed x circulation-period axes.
         """
+        from gyrodyn.models.gyroframe import Gyroframe
+        from gyrodyn.models.gyroframe_turns import turn_rate_limits
+
         names = (x.name, y.name)
         if set(names) != {"speed", "circulation-period"}:
             return []
@@ -360,9 +335,9 @@ class GyroframeModel(PeriodicModel):
         v = np.linspace(float(speed_axis.values.min()), float(speed_axis.values.max()), 200)
         v = v[v > 0]
         get = {p.name: float(fixed.get(p.name, p.default)) for p in self.space}
-        rate = _port_turn_rate_limit(
+        rate = turn_rate_limits(
             Gyroframe(get["H"], get["mass"], get["arm"]), get["latitude"], v
-        )
+        ).port_rad_s
         period_axis = y if x.name == "speed" else x
         with np.errstate(divide="ignore"):
             period = 2 * np.pi / rate
@@ -374,32 +349,6 @@ class GyroframeModel(PeriodicModel):
         if x.name != "speed":
             xs, ys = ys, xs
         return [("max |omega| = nu (Merkin (6.7), quasi-static)", xs, ys)]
-
-
-def _port_turn_rate_limit(
-    frame: Gyroframe, latitude_rad: float, speed_m_s: NDArray, n_courses: int = 1441
-) -> NDArray:
-    """Slowest turn rate to port (rad/s) that takes |omega| of (4.6) to nu on some course.
-
-    The port case of :func:`gyrodyn.analysis.gyroframe.turn_rate_limits` (models may not
-    import analysis): at a fixed course omega is affine in the turn rate r, ``a + b r``, so
-    the critical rate on each course is a root of ``|a + b r| = nu``.
-    """
-    c = np.linspace(0.0, 2 * np.pi, n_courses)
-    v = np.asarray(speed_m_s, dtype=float)[:, None]
-    v_n, v_e = v * np.cos(c), v * np.sin(c)
-
-    def omega(r):
-        a_n, a_e = -v * r * np.sin(c), v * r * np.cos(c)
-        return gyroframe_trihedron(latitude_rad, v_n, v_e, a_n, a_e, frame.earth)
-
-    v_abs, _, _, a = omega(0.0)
-    b = omega(1.0)[3] - a
-    nu = frame.nu_rad_s(v_abs)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        roots = np.stack([(nu - a) / b, (-nu - a) / b], axis=-1)
-    roots = np.where(roots < 0, -roots, np.inf)  # port: r < 0
-    return np.min(roots, axis=(-2, -1))
 
 
 #: The model instance that ``gyrodyn chart gyroframe`` uses.

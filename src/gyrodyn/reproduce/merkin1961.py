@@ -20,7 +20,6 @@ from functools import cache
 import numpy as np
 import sympy as sp
 
-from gyrodyn.analysis.gyroframe import turn_rate_limits
 from gyrodyn.constants.earth import KNOT_M_S
 from gyrodyn.errors import InputError
 from gyrodyn.models.gyroframe import Gyroframe, TrihedronMotion, simulate_gyroframe
@@ -30,6 +29,7 @@ from gyrodyn.models.gyroframe_derivation import (
     quadratic_form,
     sylvester_conditions,
 )
+from gyrodyn.models.gyroframe_turns import turn_rate_limits
 from gyrodyn.plotting.gyroframe import plot_damped_response, plot_first_integral
 from gyrodyn.reproduce.checks import Check, SectionResult, check_dicts
 from gyrodyn.reproduce.figures import Figure

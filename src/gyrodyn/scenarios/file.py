@@ -77,6 +77,7 @@ from gyrodyn.scenarios.ship import (
     Oscillation,
     ShipOscillation,
 )
+from gyrodyn.scenarios.space import SHIP
 from gyrodyn.units import parse_quantity
 
 __all__ = ["Scenario", "ScenarioError", "load_scenario", "parse_scenario"]
@@ -519,18 +520,14 @@ def _read_start(problems: _Problems, data: dict) -> tuple[float | None, ...]:
             values[key] = None
             continue
         values[key] = _quantity(problems, start, key, "start", kinds[key])
-    lat, speed = values["latitude"], values["speed"]
-    if lat is not None and abs(lat) >= math.pi / 2:
-        problems.add(
-            "start.latitude",
-            f"got {start['latitude']!r}",
-            "-90 deg < latitude < 90 deg",
-            "At the pole the meridian, and with it the gyrocompass's North, is undefined",
-        )
-        values["latitude"] = None
-    if speed is not None and speed < 0:
-        problems.add("start.speed", f"got {start['speed']!r}", "a speed >= 0")
-        values["speed"] = None
+    # the same declarations (ranges, reasons) as every model's --latitude and --speed
+    for key in ("latitude", "speed"):
+        if values[key] is not None:
+            try:
+                SHIP[key].check(values[key], f"start.{key}")
+            except InputError as exc:
+                problems.add_error(f"start.{key}", exc)
+                values[key] = None
     return values["latitude"], values["speed"], values["course"]
 
 

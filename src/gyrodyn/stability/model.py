@@ -27,11 +27,15 @@ Contract of :class:`PeriodicModel`:
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
-from numpy.typing import NDArray
-
+from gyrodyn.errors import InputError
 from gyrodyn.parameters import ParameterSpace
-from gyrodyn.stability.floquet import LinearPeriodicSystem
+
+if TYPE_CHECKING:  # the contract only names them: importing a model's space stays light
+    from numpy.typing import NDArray
+
+    from gyrodyn.stability.floquet import LinearPeriodicSystem
 
 __all__ = ["PeriodicModel"]
 
@@ -48,6 +52,7 @@ class PeriodicModel:
     reference_label: str = "operating point"
 
     def system(self, params: Mapping[str, NDArray], **choices: str) -> LinearPeriodicSystem:
+        """The batched linear periodic system of the points ``params`` (contract item 3)."""
         raise NotImplementedError
 
     def check(self, params: Mapping[str, NDArray], **choices: str) -> None:
@@ -64,8 +69,6 @@ class PeriodicModel:
         for c in self.space.choices:
             out[c.name] = c.check(given.pop(c.name, c.default))
         if given:
-            from gyrodyn.errors import InputError
-
             raise InputError(
                 next(iter(given)),
                 "not an option of this model",

@@ -66,49 +66,51 @@ Each imports only those above it in this list; every name is re-exported here.
 
 from __future__ import annotations
 
-from gyrodyn.models.two_rotor_gyrocompass.coefficients import (
-    TwoRotorCoefficients,
-    two_rotor_coefficients,
-    two_rotor_system,
-)
-from gyrodyn.models.two_rotor_gyrocompass.compass import GRAM_FORCE_CM_N_M as GRAM_FORCE_CM_N_M
-from gyrodyn.models.two_rotor_gyrocompass.compass import (
-    PAPER_POINT,
-    Form,
-    TwoRotorGyrocompass,
-)
-from gyrodyn.models.two_rotor_gyrocompass.equations import (
-    characteristic_coefficients_constant,
-    critical_speed_m_s,
-    energy_weights,
-    full_matrix,
-    symplectic_form_full,
-    symplectic_form_tuned,
-    tuned_matrix,
-)
-from gyrodyn.models.two_rotor_gyrocompass.equations import (
-    constant_coefficient_stable as constant_coefficient_stable,
-)
-from gyrodyn.models.two_rotor_gyrocompass.equations import omega_coupling as omega_coupling
-from gyrodyn.models.two_rotor_gyrocompass.high_latitude import (
-    FirstApproximation,
-    HighLatitudeCompass,
-)
-from gyrodyn.models.two_rotor_gyrocompass.simulation import (
-    DEVIATION_LONG_NAMES as DEVIATION_LONG_NAMES,
-)
-from gyrodyn.models.two_rotor_gyrocompass.simulation import (
-    DEVIATION_NAMES,
-    TwoRotorStatus,
-    TwoRotorTrajectory,
-    simulate_two_rotor,
-)
-from gyrodyn.models.two_rotor_gyrocompass.space import TWO_ROTOR as TWO_ROTOR
-from gyrodyn.models.two_rotor_gyrocompass.space import TWO_ROTOR_SPACE as TWO_ROTOR_SPACE
+from gyrodyn._lazy import lazy_exports
 
-# The names of ``gyrodyn.models`` (its test compares the lists); GRAM_FORCE_CM_N_M,
-# DEVIATION_LONG_NAMES, omega_coupling and constant_coefficient_stable are importable from
-# here too, as they were from the single module, but stay out of the flattened namespace.
+#: Every name of the submodules, imported on first access: a light one (the parameter space,
+#: for the command line) does not load the simulation and its integrators.
+_EXPORTS = {
+    "DEVIATION_LONG_NAMES": "gyrodyn.models.two_rotor_gyrocompass.simulation",
+    "DEVIATION_NAMES": "gyrodyn.models.two_rotor_gyrocompass.simulation",
+    "FirstApproximation": "gyrodyn.models.two_rotor_gyrocompass.high_latitude",
+    "Form": "gyrodyn.models.two_rotor_gyrocompass.compass",
+    "GRAM_FORCE_CM_N_M": "gyrodyn.models.two_rotor_gyrocompass.compass",
+    "HighLatitudeCompass": "gyrodyn.models.two_rotor_gyrocompass.high_latitude",
+    "PAPER_POINT": "gyrodyn.models.two_rotor_gyrocompass.compass",
+    "TWO_ROTOR": "gyrodyn.models.two_rotor_gyrocompass.space",
+    "TWO_ROTOR_SPACE": "gyrodyn.models.two_rotor_gyrocompass.space",
+    "TwoRotorCoefficients": "gyrodyn.models.two_rotor_gyrocompass.coefficients",
+    "TwoRotorGyrocompass": "gyrodyn.models.two_rotor_gyrocompass.compass",
+    "TwoRotorStatus": "gyrodyn.models.two_rotor_gyrocompass.simulation",
+    "TwoRotorTrajectory": "gyrodyn.models.two_rotor_gyrocompass.simulation",
+    "characteristic_coefficients_constant": "gyrodyn.models.two_rotor_gyrocompass.equations",
+    "constant_coefficient_stable": "gyrodyn.models.two_rotor_gyrocompass.equations",
+    "critical_speed_m_s": "gyrodyn.models.two_rotor_gyrocompass.equations",
+    "energy_weights": "gyrodyn.models.two_rotor_gyrocompass.equations",
+    "full_matrix": "gyrodyn.models.two_rotor_gyrocompass.equations",
+    "omega_coupling": "gyrodyn.models.two_rotor_gyrocompass.equations",
+    "simulate_two_rotor": "gyrodyn.models.two_rotor_gyrocompass.simulation",
+    "symplectic_form_full": "gyrodyn.models.two_rotor_gyrocompass.equations",
+    "symplectic_form_tuned": "gyrodyn.models.two_rotor_gyrocompass.equations",
+    "tuned_matrix": "gyrodyn.models.two_rotor_gyrocompass.equations",
+    "two_rotor_coefficients": "gyrodyn.models.two_rotor_gyrocompass.coefficients",
+    "two_rotor_system": "gyrodyn.models.two_rotor_gyrocompass.coefficients",
+}
+_SUBMODULES = (
+    "coefficients",
+    "compass",
+    "equations",
+    "formulas",
+    "high_latitude",
+    "simulation",
+    "space",
+)
+
+__getattr__, __dir__, _ = lazy_exports(__name__, _EXPORTS, _SUBMODULES)
+
+# The names of ``gyrodyn.models`` (its test compares the lists); the others above are
+# importable from here too, but stay out of the flattened namespace.
 __all__ = [
     "DEVIATION_NAMES",
     "PAPER_POINT",

@@ -19,8 +19,9 @@ from gyrodyn.constants.earth import EARTH, KNOT_M_S, Earth
 from gyrodyn.errors import InputError
 from gyrodyn.models.two_rotor_gyrocompass.formulas import cos_eps0 as _cos_eps0
 from gyrodyn.models.two_rotor_gyrocompass.formulas import p_squared
+from gyrodyn.parameters import Parameter
 
-__all__ = ["GRAM_FORCE_CM_N_M", "PAPER_POINT", "Form", "TwoRotorGyrocompass"]
+__all__ = ["COMPASS_PARAMETERS", "GRAM_FORCE_CM_N_M", "PAPER_POINT", "Form", "TwoRotorGyrocompass"]
 
 Form = Literal["simplified", "exact", "full"]
 GRAM_FORCE_CM_N_M = 9.80665e-5  # 1 gf cm in N m
@@ -28,13 +29,28 @@ _TUNING_TOLERANCE = 1e-6
 _MU_LIMIT = 0.3
 
 
-def _positive(value: ArrayLike, parameter: str, unit: str) -> NDArray:
-    arr = np.asarray(value, dtype=float)
-    if np.any(~np.isfinite(arr) | (arr <= 0)):
-        raise InputError(
-            parameter, f"got {float(arr.ravel()[np.argmin(arr.ravel())]):.6g} {unit}", f"> 0 {unit}"
-        )
-    return arr
+_SECT4 = "Koshlyakov 1959, sect. 4"
+
+#: The compass's own parameters, declared once: their ranges check every compass
+#: (:class:`TwoRotorGyrocompass`), and the model's parameter space (``space.py``) lists them.
+COMPASS_PARAMETERS = (
+    Parameter(
+        "Pl", "torque", "gf*cm", 4550 * GRAM_FORCE_CM_N_M, "pendulous moment", _SECT4,
+        lower=0.0, lower_open=True, symbol="Pl",
+        reason="The sphere's centre of mass is below its suspension (g = gram-force)",
+    ),
+    Parameter(
+        "s", "torque", "gf*cm", 200 * GRAM_FORCE_CM_N_M, "spring stiffness", _SECT4,
+        lower=0.0, lower_open=True, symbol="s",
+        reason="The spring between the rotors' frames restores (g = gram-force)",
+    ),
+    Parameter(
+        "2B", "angular_momentum", "gf*cm*s", 21e4 * GRAM_FORCE_CM_N_M,
+        "angular momentum of both rotors", _SECT4, lower=0.0, lower_open=True, symbol="2B",
+        reason="The rotors spin (g = gram-force)",
+    ),
+)  # fmt: skip
+_PL, _S, _2B = COMPASS_PARAMETERS
 
 
 def _check_transformable_latitude(latitude_rad: ArrayLike) -> None:
@@ -71,17 +87,15 @@ class TwoRotorGyrocompass:
     earth: Earth = EARTH
 
     def __post_init__(self) -> None:
-        _positive(self.pendulous_moment_N_m, "Pl (pendulous moment)", "N m")
-        _positive(self.spring_stiffness_N_m, "s (spring stiffness)", "N m/rad")
-        _positive(self.spin_momentum_N_m_s, "2B (angular momentum of both rotors)", "N m s")
+        _PL.check(self.pendulous_moment_N_m)
+        _S.check(self.spring_stiffness_N_m)
+        _2B.check(self.spin_momentum_N_m_s)
 
     @classmethod
     def koshlyakov1959(cls, earth: Earth = EARTH) -> TwoRotorGyrocompass:
         """The compass of Koshlyakov 1959, sect. 4: Pl = 4550 g cm, s = 200 g cm,
         2B = 21e4 g cm s (gram-force)."""
-        return cls(
-            4550 * GRAM_FORCE_CM_N_M, 200 * GRAM_FORCE_CM_N_M, 21e4 * GRAM_FORCE_CM_N_M, earth
-        )
+        return cls(_PL.default, _S.default, _2B.default, earth)
 
     @property
     def tuning_ratio(self) -> NDArray:

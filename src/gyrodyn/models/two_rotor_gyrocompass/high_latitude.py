@@ -18,7 +18,6 @@ from gyrodyn.errors import InputError
 from gyrodyn.models.two_rotor_gyrocompass.compass import (
     TwoRotorGyrocompass,
     _check_transformable_latitude,
-    _positive,
 )
 from gyrodyn.models.two_rotor_gyrocompass.equations import (
     characteristic_coefficients_constant,
@@ -37,6 +36,15 @@ from gyrodyn.stability.floquet import LinearPeriodicSystem
 from gyrodyn.stability.linear import biquadratic_expm, biquadratic_roots
 
 __all__ = ["FirstApproximation", "HighLatitudeCompass"]
+
+
+def _positive(value: ArrayLike, parameter: str, unit: str) -> NDArray:
+    arr = np.asarray(value, dtype=float)
+    if np.any(~np.isfinite(arr) | (arr <= 0)):
+        raise InputError(
+            parameter, f"got {float(arr.ravel()[np.argmin(arr.ravel())]):.6g} {unit}", f"> 0 {unit}"
+        )
+    return arr
 
 
 @dataclass(frozen=True)

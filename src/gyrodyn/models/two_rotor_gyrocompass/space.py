@@ -7,20 +7,25 @@ the certification boxes and the guide's table are generated from :data:`TWO_ROTO
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
-
-import numpy as np
-from numpy.typing import NDArray
+from typing import TYPE_CHECKING
 
 from gyrodyn.constants.earth import EARTH
-from gyrodyn.errors import InputError
-from gyrodyn.models.two_rotor_gyrocompass.coefficients import two_rotor_system
-from gyrodyn.models.two_rotor_gyrocompass.compass import PAPER_POINT, TwoRotorGyrocompass
-from gyrodyn.parameters import Choice, Parameter, ParameterSpace
-from gyrodyn.scenarios.ship import Maneuver
-from gyrodyn.stability.floquet import LinearPeriodicSystem
+from gyrodyn.models.two_rotor_gyrocompass.compass import (
+    COMPASS_PARAMETERS,
+    PAPER_POINT,
+    TwoRotorGyrocompass,
+    _check_transformable_latitude,
+)
+from gyrodyn.parameters import Choice, ParameterSpace
+from gyrodyn.scenarios.space import circulation_parameters
 from gyrodyn.stability.model import PeriodicModel
+
+if TYPE_CHECKING:  # the equations load when a system is built: the CLI's options stay light
+    from numpy.typing import NDArray
+
+    from gyrodyn.scenarios.ship import Maneuver
+    from gyrodyn.stability.floquet import LinearPeriodicSystem
 
 __all__ = ["FORMS", "TWO_ROTOR", "TWO_ROTOR_SPACE", "TwoRotorModel"]
 
@@ -36,41 +41,8 @@ FORMS = Choice(
 
 TWO_ROTOR_SPACE = ParameterSpace(
     (
-        Parameter(
-            "latitude", "angle", "deg", PAPER_POINT["latitude"], "latitude", _SECT4,
-            upper=math.pi / 2, upper_open=True, magnitude=True,
-            reason="At the pole the meridian, and with it the compass's direction, is "
-            "undefined; latitude 0 only in the full form (1.2)",
-        ),
-        Parameter(
-            "speed", "speed", "kn", PAPER_POINT["speed"], "ship speed", _SECT4, lower=0.0,
-             reason="A speed is a magnitude; the course gives the direction",
-        ),
-        Parameter(
-            "circulation-period", "time", "min", PAPER_POINT["circulation-period"],
-            "circulation period", _SECT4, lower=0.0, lower_open=True, symbol="T",
-            reason="The time of one full circle of the ship's turn is positive",
-        ),
-        Parameter(
-            "initial-course", "angle", "deg", PAPER_POINT["initial-course"],
-            "course at t = 0", _SECT4,
-            reason="Any finite angle",
-        ),
-        Parameter(
-            "Pl", "torque", "gf*cm", PAPER_POINT["Pl"], "pendulous moment", _SECT4,
-            lower=0.0, lower_open=True, symbol="Pl",
-            reason="The sphere's centre of mass is below its suspension (g = gram-force)",
-        ),
-        Parameter(
-            "s", "torque", "gf*cm", PAPER_POINT["s"], "spring stiffness",
-            _SECT4, lower=0.0, lower_open=True, symbol="s",
-            reason="The spring between the rotors' frames restores (g = gram-force)",
-        ),
-        Parameter(
-            "2B", "angular_momentum", "gf*cm*s", PAPER_POINT["2B"],
-            "angular momentum of both rotors", _SECT4, lower=0.0, lower_open=True,
-            symbol="2B", reason="The rotors spin (g = gram-force)",
-        ),
+        *circulation_parameters(PAPER_POINT, _SECT4),
+        *COMPASS_PARAMETERS,
     ),
     (FORMS,),
 )  # fmt: skip
@@ -95,19 +67,15 @@ class TwoRotorModel(PeriodicModel):
     default_axes = ("speed=0kn:40kn:400", "circulation-period=1min:15min:400")
 
     def check(self, params: Mapping[str, NDArray], *, form: str = "simplified") -> None:
-        lat = np.asarray(params["latitude"], dtype=float)
-        if form != "full" and np.any(np.abs(lat) < 1e-6):
-            raise InputError(
-                "latitude",
-                f"latitude 0 in the {form} form",
-                "0 deg < |latitude| < 90 deg (latitude 0 only in the full form (1.2))",
-                "At the equator the transformation (2.1) is singular: choose the full form",
-            )
+        if form != "full":  # the transformation (2.1) is singular at the equator
+            _check_transformable_latitude(params["latitude"])
 
     def compass(self, params: Mapping[str, NDArray]) -> TwoRotorGyrocompass:
         return TwoRotorGyrocompass(params["Pl"], params["s"], params["2B"], EARTH)
 
-    def maneuver(self, params: Mapping[str, NDArray]):
+    def maneuver(self, params: Mapping[str, NDArray]) -> Maneuver:
+        from gyrodyn.scenarios.ship import Maneuver
+
         return Maneuver.circulation(
             params["latitude"], params["speed"], params["circulation-period"],
             params["initial-course"],
@@ -116,6 +84,8 @@ class TwoRotorModel(PeriodicModel):
     def system(
         self, params: Mapping[str, NDArray], *, form: str = "simplified"
     ) -> LinearPeriodicSystem:
+        from gyrodyn.models.two_rotor_gyrocompass.coefficients import two_rotor_system
+
         return two_rotor_system(self.compass(params), self.maneuver(params), form)
 
 
