@@ -143,3 +143,25 @@ def test_every_figure_redraws_from_its_netcdf_file(report):
                 assert fig.caption_for(ds)
             assert drawn.axes, fig.key
             plt.close(drawn)
+
+
+def test_formulas_render_as_mathml(browser, report):
+    """The symbolic rows of Merkin 1961 are MathML that the browser lays out (every <math>
+    has a size) inside their cells; the misprint rows have their badge."""
+    browser.get((report / "index.html").as_uri())
+    sizes = browser.execute_script(
+        "return Array.from(document.querySelectorAll('#merkin1961 td.math math'))"
+        ".map(m => m.getBoundingClientRect().width)"
+    )
+    assert len(sizes) > 50 and min(sizes) > 0
+    overflow = browser.execute_script(
+        "return Array.from(document.querySelectorAll('td.math')).filter("
+        "td => td.scrollWidth > td.clientWidth + 1).length"
+    )
+    assert overflow == 0
+    results = json.loads((report / "results.json").read_text())
+    misprints = sum(c["status"] == "misprint" for r in results.values() for c in r["checks"])
+    badges = browser.execute_script(
+        "return document.querySelectorAll('tr.check[data-status=misprint] .badge.misprint').length"
+    )
+    assert misprints == 5 and badges == misprints

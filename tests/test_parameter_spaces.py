@@ -180,7 +180,8 @@ def test_models_json_lists_every_model_with_its_space():
     res = runner.invoke(gyrodyn_app, ["models", "--json"])
     assert res.exit_code == 0, res.output
     models = {m["name"]: m for m in json.loads(res.output)["models"]}
-    assert "two-rotor" in models
+    assert {"two-rotor", "gyroframe", "gimbal"} <= set(models)
+    assert models["gimbal"]["periodic"] is False and models["two-rotor"]["periodic"] is True
     params = {p["name"]: p for p in models["two-rotor"]["parameters"]}
     assert list(params) == list(TWO_ROTOR_SPACE.names)
     assert params["circulation-period"]["unit"] == "min"
@@ -188,6 +189,20 @@ def test_models_json_lists_every_model_with_its_space():
     assert params["latitude"]["range"]["upper"] == 90.0
     for p in params.values():
         assert {"name", "unit", "default", "range", "doc", "source"} <= set(p)
+
+
+def test_display_factors_agree_with_pint():
+    """The factors that keep pint out of ``--help`` are pint's own (every built-in unit)."""
+    from gyrodyn.models.catalog import parameter_spaces
+    from gyrodyn.units import DISPLAY_FACTORS, registry
+
+    for (si, unit), factor in DISPLAY_FACTORS.items():
+        exact = registry().Quantity(1.0, si).to(unit).magnitude if unit else 1.0
+        assert factor == pytest.approx(exact, rel=1e-15), (si, unit)
+    for _, space in parameter_spaces().values():
+        for p in space:
+            pair = (p.quantity_kind.si_unit, p.unit)
+            assert pair in DISPLAY_FACTORS or pair[0] == pair[1], pair
 
 
 def test_markdown_table_of_the_guide():

@@ -85,7 +85,8 @@ def test_page_has_one_row_per_check_and_escapes_markup():
     assert page.rows[0][0] == "A1 <first>" and "<first>" not in text  # escaped
     assert page.rows[0][1] == "(4.16)" and page.rows[0][5] == "ok"
     assert page.rows[1][5] == "FAIL" and page.rows[1][4] == "4.3e-01"
-    assert "1 of 2 published values reproduced" in text
+    assert "1 reproduced</span>, <span class='misprint'>0 misprints found</span>" in text
+    assert "1 failed</span></span> (of 2 published values)" in text
     assert "two lines merged in the print" in text and escape(STATEMENTS["koshlyakov1959"]) in text
     assert page.external == []
 
@@ -103,8 +104,78 @@ def test_reproduce_out_writes_the_page_of_every_check(tmp_path):
     for row, ch in zip(page.rows, checks, strict=True):
         assert row[0].startswith(" ".join(ch["name"].split()))
         assert row[1] == ch["equation"]
-        assert row[5] == ("ok" if ch["ok"] else "FAIL")
+        assert row[5] == {"ok": "ok", "misprint": "misprint", "failed": "FAIL"}[ch["status"]]
     assert page.external == []
     # every figure is embedded, every data file it links to is there
     assert page.images and all(src.startswith("data:image/svg+xml;base64,") for src in page.images)
     assert page.local and all((tmp_path / ref).is_file() for ref in page.local)
+
+
+_LABEL = {"ok": "ok", "misprint": "misprint", "failed": "FAIL"}
+
+
+def test_misprints_have_their_own_badge_count_and_evidence():
+    """A misprint row is neither reproduced nor failed: its own badge, its own count, and its
+    evidence in a row of its own under it; a dict without ``status`` follows ``ok``."""
+    results = {
+        "kuzmina1985": {
+            "checks": [
+                {"name": "a", "equation": "(1)", "published": 1.0, "computed": 1.0, "ok": True,
+                 "rel_diff": 0.0, "tolerance": "rel 1e-4", "status": "ok"},
+                {"name": "b", "equation": "(2)", "published": 7.695e-6, "computed": 7.6953e-6,
+                 "ok": True, "rel_diff": 3.9e-5, "tolerance": "rel 1e-4", "status": "misprint",
+                 "note": "printed 7.695e-8; derived 7.695e-6; decided by the hierarchy"},
+                {"name": "c", "equation": "(3)", "published": 2.0, "computed": 3.0, "ok": False,
+                 "rel_diff": 0.5, "tolerance": "rel 1e-4", "status": "failed"},
+                {"name": "d", "equation": "(4)", "published": 2.0, "computed": 2.0, "ok": True,
+                 "rel_diff": 0.0, "tolerance": "rel 1e-4"},
+            ]
+        }
+    }  # fmt: skip
+    text = reproduction_page(results)
+    page = _parse(text)
+    assert [r[5] for r in page.rows] == ["ok", "misprint", "FAIL", "ok"]
+    counts = (
+        "<span class='ok'>2 reproduced</span>, <span class='misprint'>1 misprint found</span>, "
+        "<span class='fail'>1 failed</span>"
+    )
+    assert text.count(counts) == 2  # the paper and the page
+    assert "class='badge misprint'" in text and "data-status='misprint'" in text
+    evidence = text.split("<tr class='evidence'>", 1)[1].split("</tr>", 1)[0]
+    assert "printed 7.695e-8; derived 7.695e-6; decided by the hierarchy" in evidence
+
+
+def test_symbolic_cells_are_mathml_and_prose_stays_text():
+    """Formula cells (SymPy strings) become MathML, whole (no cut), with x_dot as a dotted x
+    and a matrix as a grid; prose, numbers and ranges stay text."""
+    from gyrodyn.report.html import _as_expr, _cell
+
+    long = " + ".join(f"H_{k}*alpha_dot*sin(beta)*cos(epsilon)" for k in range(2, 30))
+    cell = _cell(long)
+    assert cell.startswith("<td class='math'") and cell.count("<math") > 5  # it wraps
+    assert "..." not in cell and "<mi>29</mi>" in cell  # the full expression (H_29)
+    assert "<mover><mi>&#945;</mi><mo>&#729;</mo></mover>" in cell  # alpha, dotted
+    assert "<mi>N</mi>" in _cell("2*H*sin(epsilon) + N(epsilon)")  # not sympy's N, not 'n'
+    matrix = _cell("Matrix([[cos(alpha), -sin(alpha)], [sin(alpha), cos(alpha)]])")
+    assert "class='matrix'" in matrix and matrix.count("<math") == 4
+    assert "&gt;" in _cell("F - R*m*omega**2 - m*v**2/R > 0")
+    for text in ("stable", "-2.848, 3.809 (3 decimals)", "[-0.204, 0.076] 1/s (published)",
+                 "nu^2 < Omega0^2 < p^2", "b = 0.2001, a c = 0.008882", "0", "True",
+                 "equations 1, 2, 4 with (5.1): ['0', '0', '0']", "x.__class__"):  # fmt: skip
+        assert _as_expr(text) is None, text
+        assert "<math" not in _cell(text)
+
+
+def test_merkin_symbolic_rows_are_mathml():
+    """On the page of Merkin 1961 every symbolic row shows published and derived formulas as
+    MathML; the misprinted cross terms of (6.5) carry the misprint badge."""
+    from gyrodyn.reproduce.merkin1961 import reproduce_merkin1961
+
+    result = reproduce_merkin1961()
+    text = reproduction_page({"merkin1961": result})
+    rows = text.split("<tr class='check'")[1:]
+    by_name = {r.split("<td class='name'>", 1)[1].split("<", 1)[0]: r for r in rows}
+    for name in ("direction cosines", "precession equation for beta", "first integral V"):
+        assert by_name[name].count("<td class='math'") == 2, name
+    row = by_name["V - V(0): coefficient of alpha_gamma"]
+    assert "badge misprint" in row and "<math" in row

@@ -134,3 +134,18 @@ def test_remedy_section_6(result):
     assert r["bounded"] is True
     assert r["half_circulation_amplification"] == pytest.approx(1.0, abs=1e-8)
     assert result["half_circulation_growth"]["max_amplification_energy_norm"] > 1.1
+
+
+def test_p2_of_the_printed_2B_is_a_misprint(result):
+    """p^2 from the printed Pl, s, 2B is 4.8 % above the printed p^2 (no Earth constants close
+    that), and the printed (4.16) is reproduced from the printed p^2 only: the row is a
+    misprint (not a failure, not a reproduction) with that evidence; every other row is ok
+    and the numbers of results.json are those of the discrepancy block."""
+    rows = {c["name"]: c for c in result["checks"]}
+    row = rows["p^2 = Pl s/(2B sin phi)^2 from the printed Pl, s, 2B"]
+    assert row["status"] == "misprint" and row["ok"]
+    assert row["published"] == PUBLISHED["p2"]
+    assert row["computed"] == result["discrepancy"]["p2_physical"]
+    assert row["rel_diff"] == pytest.approx(result["discrepancy"]["p2_rel_diff"], rel=1e-12)
+    assert "decided by (4.16)" in row["note"] and "2B" in row["note"]
+    assert {c["status"] for n, c in rows.items() if c is not row} == {"ok"}

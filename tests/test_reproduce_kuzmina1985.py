@@ -90,3 +90,14 @@ def test_explanation(result):
     for word in ("true", "period", "Magnus", "drift_over_T"):
         assert word in text
     assert "alpha^(2)" in result["misprints"]
+
+
+def test_alpha2_coefficient_is_a_misprint(result):
+    """The printed 7.695e-8 is not reproduced, its reading 7.695e-6 is: status "misprint"
+    (ok: not a failure), with the printed text and how it was decided in the note; every
+    other row is "ok"."""
+    rows = {c["name"]: c for c in result["checks"]}
+    row = rows["alpha^(2)(T) coefficient (printed 7.695e-8, read 7.695e-6)"]
+    assert row["status"] == "misprint" and row["ok"]
+    assert "-7.695e-8" in row["note"] and "7.695e-6" in row["note"]
+    assert {c["status"] for n, c in rows.items() if c is not row} == {"ok"}

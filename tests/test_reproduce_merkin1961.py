@@ -165,3 +165,42 @@ def test_turn_rate_limits_table(result):
     table = np.array(result["turn_rate_limits"]["port_deg_s"])
     assert table.shape == (3, 3)
     assert np.all(np.diff(table, axis=0) < 0) and np.all(np.diff(table, axis=1) < 0)
+
+
+def test_misprinted_rows_have_status_misprint(result):
+    """The rows the print gets wrong ((6.4)'s stray sign, (6.5)'s cross term beta*gamma for
+    alpha*gamma) are misprints, not reproductions: status "misprint", ok (not a failure), the
+    evidence in the note; (4.17), whose printed terms all agree once the lost '=' is restored,
+    and every other row are "ok"."""
+    status = {c["name"]: c["status"] for c in result["checks"]}
+    misprints = {
+        "first integral V",
+        "V - V(0): coefficient of alpha_gamma",
+        "V - V(0): coefficient of beta_gamma",
+    }
+    assert {n for n, s in status.items() if s == "misprint"} == misprints
+    assert {s for n, s in status.items() if n not in misprints} == {"ok"}
+    by_name = {c["name"]: c for c in result["checks"]}
+    for name in misprints:
+        assert by_name[name]["ok"] and by_name[name]["note"]
+    cross = by_name["V - V(0): coefficient of alpha_gamma"]
+    assert (cross["published"], cross["computed"]) == ("0", "-l*m*omega*v")
+    assert "printed -2 m omega v beta gamma" in cross["note"]
+
+
+def test_check_status_follows_ok_and_rejects_contradictions():
+    """``status`` defaults from ``ok``; a misprint needs its evidence and cannot be a failure;
+    :meth:`Check.as_misprint` leaves a failed check failed."""
+    from gyrodyn.reproduce.checks import Check, status_of
+
+    assert Check("a", "(1)", 1.0, 1.0, True, "t").status == "ok"
+    assert Check("a", "(1)", 1.0, 2.0, False, "t").status == "failed"
+    assert Check("a", "(1)", 1.0, 1.0, True, "t", note="why").as_misprint().status == "misprint"
+    assert Check("a", "(1)", 1.0, 2.0, False, "t", note="why").as_misprint().status == "failed"
+    with pytest.raises(ValueError, match="evidence"):
+        Check("a", "(1)", 1.0, 1.0, True, "t", status="misprint")
+    with pytest.raises(ValueError, match="contradicts"):
+        Check("a", "(1)", 1.0, 2.0, False, "t", note="why", status="misprint")
+    with pytest.raises(ValueError, match="one of"):
+        Check("a", "(1)", 1.0, 1.0, True, "t", status="fine")
+    assert status_of({"ok": True}) == "ok" and status_of({"ok": False}) == "failed"

@@ -223,7 +223,10 @@ def test_cli_steady_flags_csv_json_summary_and_warning(tmp_path):
     assert summary["max_abs_deg"]["delta"] >= 0.5 and summary["max_abs_deg"]["alpha"] > 0
     assert sorted(Path(f).name for f in summary["files"]) == ["two_rotor.csv", "two_rotor.png"]
     header = (tmp_path / "two_rotor.csv").read_text().splitlines()[0].split(",")
-    assert {"t", "alpha", "delta", "Omega", "amplification"} <= set(header)
+    # every header carries its unit (or, for a coded column, its codes)
+    assert {"t [s]", "alpha [deg]", "delta [deg]", "Omega [rad/s]", "amplification [1]"} <= set(
+        header
+    )
     assert not (tmp_path / "two_rotor.nc").exists()
 
 

@@ -67,6 +67,13 @@ class Parameter:
         The physical reason for the range, shown with every range error.
     symbol : str
         The paper's symbol (``"T"``, ``"phi"``), for long names.
+    scope_lower, scope_upper : float, optional
+        The span of real instruments and voyages (SI, closed; ``None``: as the range), inside
+        the range: a value the model defines but no instrument or ship has (a circulation of
+        1e300 s, a pendulous moment of 1e300 g cm) is refused too, before it reaches the
+        numerics. Applies to ``|value|`` with ``magnitude``.
+    scope_reason : str
+        Why the span ends where it does, shown with every error outside it.
     """
 
     name: str
@@ -82,9 +89,13 @@ class Parameter:
     magnitude: bool = False
     reason: str = ""
     symbol: str = ""
+    scope_lower: float | None = None
+    scope_upper: float | None = None
+    scope_reason: str = ""
 
     def __post_init__(self) -> None:
-        if not self.within(np.asarray(self.default, dtype=float)):
+        default = np.asarray(self.default, dtype=float)
+        if not (self.within(default) and self.in_scope(default)):
             raise ValueError(f"parameter {self.name}: default {self.default} outside its range")
 
     # ------------------------------------------------------------------ units and display
@@ -130,6 +141,39 @@ class Parameter:
             if self.upper is not None:
                 ok &= (v < self.upper) if self.upper_open else (v <= self.upper)
         return ok
+
+    def in_scope(self, values_si: NDArray) -> NDArray:
+        """Where values lie in the span of real instruments (:attr:`scope_lower`, ...)."""
+        v = np.abs(values_si) if self.magnitude else np.asarray(values_si, dtype=float)
+        ok = np.ones(np.shape(v), dtype=bool)
+        with np.errstate(invalid="ignore"):
+            if self.scope_lower is not None:
+                ok &= v >= self.scope_lower
+            if self.scope_upper is not None:
+                ok &= v <= self.scope_upper
+        return ok
+
+    @property
+    def scope_text(self) -> str:
+        """The span of real instruments in display units, e.g. ``"0.1 min <= T <= 1440 min"``;
+        ``""`` when the range is the whole story."""
+        if self.scope_lower is None and self.scope_upper is None:
+            return ""
+        var = f"|{self.name}|" if self.magnitude else self.name
+        # a side the span leaves open is the range's own
+        lo, lo_op = (
+            (self.scope_lower, "<=")
+            if self.scope_lower is not None
+            else (self.lower, "<" if self.lower_open else "<=")
+        )
+        hi, hi_op = (self.scope_upper, "<=") if self.scope_upper is not None else (
+            self.upper, "<" if self.upper_open else "<=")  # fmt: skip
+        text = var
+        if lo is not None:
+            text = f"{self.display_text(lo)} {lo_op} {text}"
+        if hi is not None:
+            text = f"{text} {hi_op} {self.display_text(hi)}"
+        return text
 
     @property
     def allowed(self) -> str:
@@ -178,6 +222,14 @@ class Parameter:
             if a.size > 1:
                 problem += f" ({int(np.sum(~ok))} of {a.size} values)"
             raise InputError(label or self.name, problem, self.allowed, self.reason)
+        out = ~self.in_scope(a)
+        if np.any(out):
+            bad = a[out].ravel()
+            shown = bad[np.argmax(np.abs(bad))]
+            problem = f"{self.display_text(float(shown))} is beyond any real instrument or voyage"
+            if a.size > 1:
+                problem += f" ({int(np.sum(out))} of {a.size} values)"
+            raise InputError(label or self.name, problem, self.scope_text, self.scope_reason)
         return a
 
     # ----------------------------------------------------------------------- parsing
@@ -219,6 +271,16 @@ class Parameter:
                 "magnitude": self.magnitude,
                 "text": self.allowed,
                 "reason": self.reason,
+            },
+            "scope": {
+                "lower": None
+                if self.scope_lower is None
+                else _shown(self.to_display(self.scope_lower)),
+                "upper": None
+                if self.scope_upper is None
+                else _shown(self.to_display(self.scope_upper)),
+                "text": self.scope_text,
+                "reason": self.scope_reason,
             },
             "doc": self.doc,
             "symbol": self.symbol,
@@ -341,8 +403,12 @@ class ParameterSpace:
             "|---|---|---|---|---|---|---|",
         ]
         for p in self.parameters:
-            cells = (f"`{p.option}`", p.long_name, p.unit or "1", p.default_text, p.allowed,
-                     p.reason, p.source)  # fmt: skip
+            valid, why = p.allowed, p.reason
+            if p.scope_text:  # the span of real instruments narrows the range
+                valid += f"; real instruments: {p.scope_text}"
+                why = f"{why} {p.scope_reason}".strip()
+            cells = (f"`{p.option}`", p.long_name, p.unit or "1", p.default_text, valid, why,
+                     p.source)  # fmt: skip
             rows.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
         for c in self.choices:
             rows.append(f"| `{c.option}` | {c.doc} | | {c.default} | {' / '.join(c.values)} | | |")

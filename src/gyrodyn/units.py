@@ -54,7 +54,7 @@ KINDS: dict[str, QuantityKind] = {
     "time": QuantityKind("second", "4min or 240s"),
     "torque": QuantityKind("newton * meter", "4550gf*cm or 0.446N*m", gravitational=True),
     "angular_momentum": QuantityKind(
-        "newton * meter * second", "21e4gf*cm*s or 205.9N*m*s", gravitational=True
+        "newton * meter * second", "21e4gf*cm*s or 20.59N*m*s", gravitational=True
     ),
     "frequency_sq": QuantityKind("1 / second ** 2", "2.03e-5/s^2"),
     "acceleration": QuantityKind("meter / second ** 2", "0.05 m/s^2 or 0.1 kn/s"),
@@ -80,6 +80,8 @@ DISPLAY_FACTORS: dict[tuple[str, str], float] = {
     ("newton * meter * second", "gf*cm*s"): 1.0 / 9.80665e-5,
     ("newton * meter * second", "N*m*s"): 1.0,
     ("kilogram", "kg"): 1.0,
+    ("kilogram * meter ** 2", "gf*cm*s^2"): 1.0 / 9.80665e-5,
+    ("radian / second", "rad/s"): 1.0,
     ("meter", "mm"): 1e3,
     ("dimensionless", ""): 1.0,
 }

@@ -25,15 +25,28 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from gyrodyn.bounds.aposteriori import AposterioriBound, remainder_bound
 from gyrodyn.bounds.successive import successive_approximations
 from gyrodyn.bounds.theorem import TheoremConstants, theorem_constants
+from gyrodyn.errors import NumericalError
 from gyrodyn.fields import Quantity, repr_lines, to_dataset
 from gyrodyn.models.gimbal_gyroscope import GimbalGyroscope
 
-__all__ = ["GimbalDrift", "analyze_gimbal_drift", "true_nutation_period"]
+__all__ = [
+    "MAX_EVALUATIONS",
+    "RADAU_MAX_EVALUATIONS",
+    "GimbalDrift",
+    "analyze_gimbal_drift",
+    "true_nutation_period",
+]
+
+#: Most right-side evaluations of a DOP853 integration of (2.1) (about 2 s; Kuzmina's
+#: example needs 767 over T): bounds the time near gimbal lock, where the nutation slows.
+MAX_EVALUATIONS = 120_000
+#: Most evaluations of the Radau cross-check (about 5 s; Kuzmina's example needs 13085);
+#: beyond it the cross-check is left out (``null``), the DOP853 result stands.
+RADAU_MAX_EVALUATIONS = 60_000
 
 EXPLANATION = (
     "drift_over_T is (alpha(T) - alpha0)/T at T = 2 pi sqrt(I B0)/(H |cos beta0|), the period "
@@ -47,16 +60,33 @@ EXPLANATION = (
 
 
 def true_nutation_period(
-    gyro: GimbalGyroscope, beta0_rad: float, alpha_rate0: float, beta_rate0: float
+    gyro: GimbalGyroscope,
+    beta0_rad: float,
+    alpha_rate0: float,
+    beta_rate0: float,
+    *,
+    period_hint_s: float | None = None,
 ) -> tuple[float, float]:
     """``(period_s, alpha advance over it)`` from a Poincare section of (2.1).
 
     The section passes through the start: beta = beta0 crossed in the direction of beta'0, or,
     when the start is a turning point (beta'0 = 0), beta' = 0 crossed in the direction of
     beta''0. The first return in that direction (after a quarter of T, to skip the start) is
-    one period. Integrated with DOP853 at rtol 1e-13.
+    one period. Integrated with DOP853 at rtol 1e-13 over 3 T, or, where ``period_hint_s``
+    (the quadrature's period) exceeds 2 T, over 1.5 times the hint; the returns are then
+    counted after a quarter of the shorter of T and the hint.
+
+    Raises
+    ------
+    NumericalError
+        No return to the section, or more than :data:`MAX_EVALUATIONS` evaluations.
     """
     T = gyro.nutation_period_s(beta0_rad)
+    window, skip = 3 * T, 0.25 * T
+    if period_hint_s is not None and math.isfinite(period_hint_s) and period_hint_s > 0:
+        if period_hint_s > 2 * T:
+            window = 1.5 * period_hint_s
+        skip = 0.25 * min(T, period_hint_s)
     y0 = np.array([0.0, beta0_rad, alpha_rate0, beta_rate0])
     # section through the start: the plane beta = beta0 crossed with the sign of beta' at the
     # start, or beta' = 0 with the sign of beta'' when the start is a turning point
@@ -73,13 +103,16 @@ def true_nutation_period(
             return y[3]
 
         section.direction = 1.0 if bdd > 0 else -1.0
-    sol = solve_ivp(
-        gyro.rhs, (0.0, 3 * T), y0, method="DOP853", rtol=1e-13, atol=1e-16, events=section,
-        dense_output=True,
+    sol = gyro.simulate(
+        beta0_rad, alpha_rate0, beta_rate0, window, max_evaluations=MAX_EVALUATIONS,
+        events=section,
     )  # fmt: skip
-    times = [t for t in sol.t_events[0] if t > 0.25 * T]
+    times = [t for t in sol.t_events[0] if t > skip]
     if not times:
-        raise RuntimeError("no return to the Poincare section within 3 T")
+        raise NumericalError(
+            f"no return to the Poincare section within {window:.6g} s ({window / T:.3g} T)",
+            "Try smaller rates or beta0 farther from gimbal lock",
+        )
     P = float(times[0])
     return P, float(sol.sol(P)[0])
 
@@ -326,13 +359,29 @@ def analyze_gimbal_drift(
     *,
     pieces: int = 400,
 ) -> GimbalDrift:
-    """Exact drift, successive approximations, Kuzmina's rigorous bound and Magnus's drift."""
+    """Exact drift, successive approximations, Kuzmina's rigorous bound and Magnus's drift.
+
+    Raises
+    ------
+    InputError
+        An initial condition out of range, or a nutation that reaches gimbal lock
+        (:meth:`GimbalGyroscope.check_initial_conditions`).
+    NumericalError
+        An integration over T needed more than :data:`MAX_EVALUATIONS` evaluations.
+    """
+    gyro.check_initial_conditions(beta0_rad, alpha_rate0, beta_rate0)
     T = gyro.nutation_period_s(beta0_rad)
     ts = gyro.time_scale_s(beta0_rad)
-    exact = gyro.simulate(beta0_rad, alpha_rate0, beta_rate0, T)
-    radau = gyro.simulate(
-        beta0_rad, alpha_rate0, beta_rate0, T, method="Radau", rtol=1e-12, atol=1e-15
-    )
+    nut = gyro.nutation(beta0_rad, alpha_rate0, beta_rate0)
+    exact = gyro.simulate(beta0_rad, alpha_rate0, beta_rate0, T, max_evaluations=MAX_EVALUATIONS)
+    try:
+        radau = gyro.simulate(
+            beta0_rad, alpha_rate0, beta_rate0, T, method="Radau", rtol=1e-12, atol=1e-15,
+            max_evaluations=RADAU_MAX_EVALUATIONS,
+        )  # fmt: skip
+        drift_radau = float(radau.y[0, -1]) / T
+    except NumericalError:
+        drift_radau = math.nan  # too slow near gimbal lock: the cross-check is left out
     problem = gyro.scaled_problem(beta0_rad)
     x0 = [0.0, 0.0, ts * alpha_rate0, ts * beta_rate0]
     tau_T = T / ts
@@ -344,8 +393,9 @@ def analyze_gimbal_drift(
         tau_T,
         pieces=pieces,
     )
-    P, advance = true_nutation_period(gyro, beta0_rad, alpha_rate0, beta_rate0)
-    nut = gyro.nutation(beta0_rad, alpha_rate0, beta_rate0)
+    P, advance = true_nutation_period(
+        gyro, beta0_rad, alpha_rate0, beta_rate0, period_hint_s=nut.period_s
+    )
     enc2 = bound.x2_target
     eps = max(abs(v) for v in x0)
     _, omega, _ = gyro.linear_parameters(beta0_rad)
@@ -368,7 +418,7 @@ def analyze_gimbal_drift(
         T=T,
         time_scale_s=ts,
         drift_over_T=float(exact.sol(T)[0]) / T,
-        drift_over_T_radau=float(radau.y[0, -1]) / T,
+        drift_over_T_radau=drift_radau,
         alpha1_T=float(approx.terms[0][-1, 0]),
         alpha2_T=float(approx.terms[1][-1, 0]),
         alpha2_T_enclosure=(float(enc2.lower()), float(enc2.upper())),

@@ -53,15 +53,23 @@ from dataclasses import dataclass, field
 from flint import acb, arb, ctx
 
 from gyrodyn.bounds.validated.decimals import decimal_interval
-from gyrodyn.bounds.validated.ode import EnclosureError, enclose_flow
+from gyrodyn.bounds.validated.ode import EnclosureError, EnclosureStatus, enclose_flow
 from gyrodyn.errors import InputError
 from gyrodyn.models.gimbal_gyroscope import GimbalGyroscope
 
 __all__ = [
+    "MAX_FLOW_STEPS",
     "MeanDriftPiece",
     "ValidatedGimbalDrift",
     "validated_gimbal_drift",
 ]
+
+
+#: Most steps of one validated Taylor integration over T (Kuzmina's example takes 8; 754 at
+#: beta0 = 89 deg, alpha'0 = -8/s, about 5 s at 106 bits): bounds the time near gimbal lock.
+#: More steps than this do not come from the precision, so the ladder stops there; the whole
+#: ladder of precisions gets twice this many steps.
+MAX_FLOW_STEPS = 1000
 
 
 def _hull(balls) -> arb:
@@ -511,11 +519,19 @@ def _mean_drift_box(gyro, g, lo_rad, hi_rad, ad0, bd0, max_pieces, box_rtol):
 
 
 # ---------------------------------------------------------------------------------------------
-def _drift_over_T(g: _Balls, beta0_rad, ad0, bd0, prec, target_width, order, max_prec):
+def _drift_over_T(
+    g: _Balls, beta0_rad, ad0, bd0, prec, target_width, order, max_prec, max_steps, progress
+):
     """Enclosure of (alpha(T) - alpha0)/T; precision doubled until the width meets the
     target. Returns (enclosure or None, steps, bits, note)."""
     bits, note, last = prec, "", None
+    budget = 2 * max_steps  # steps over the whole precision ladder
     while True:
+        steps_now = min(max_steps, budget)
+        if steps_now < 1:
+            note += f"; step budget ({2 * max_steps} over the precision ladder) spent"
+            break
+        progress(f"flow over T at {bits} bits")
         ctx.prec = bits
         Tb = _first_approximation_period(g, arb(beta0_rad))
         x0 = [arb(0), arb(beta0_rad), Tb * arb(ad0), Tb * arb(bd0)]
@@ -532,10 +548,19 @@ def _drift_over_T(g: _Balls, beta0_rad, ad0, bd0, prec, target_width, order, max
                 params=params,
                 order=order,
                 prec=bits,
+                max_steps=steps_now,
             )
         except EnclosureError as exc:
+            budget -= steps_now
             note = f"enclose_flow failed at {bits} bits: {exc}"
+            if exc.status is EnclosureStatus.MAX_STEPS:
+                note += (
+                    f" (the nutation near gimbal lock needs more than {max_steps} steps over T; "
+                    "more bits do not help: try beta0 farther from 90 deg or smaller rates)"
+                )
+                break
         else:
+            budget -= flow.steps
             drift = flow.x[0] / Tb
             last = (drift, flow.steps, int(flow.precision_bits))
             if _width(drift) <= target_width:
@@ -561,6 +586,8 @@ def validated_gimbal_drift(
     max_prec: int = 424,
     max_pieces: int = 128,
     box_rtol: float = 0.005,
+    max_steps: int = MAX_FLOW_STEPS,
+    progress=None,
 ) -> ValidatedGimbalDrift:
     """Guaranteed enclosures of the drift over T and of the mean drift (Kuzmina 1985).
 
@@ -587,6 +614,11 @@ def validated_gimbal_drift(
     box_rtol : float
         The box's hull may exceed the hull of the point enclosures at the piece ends by this
         fraction of its width before refinement stops.
+    max_steps : int
+        Most steps of one validated integration over T (:data:`MAX_FLOW_STEPS`); beyond it the
+        drift over T is left out (``None``, with a note) and the precision is not raised.
+    progress : callable, optional
+        Called with a short text before each stage (a precision of the ladder, the box).
 
     Returns
     -------
@@ -607,6 +639,7 @@ def validated_gimbal_drift(
         lo = hi = float(beta0_rad)
     for v in (lo, hi):
         GimbalGyroscope.check_beta(v)
+    progress = progress or (lambda text: None)
     if not lo <= hi:
         raise InputError(
             "beta0 range",
@@ -628,14 +661,16 @@ def validated_gimbal_drift(
         raise InputError("target_width", f"got {target_width!r} rad/s", "a number > 0")
     if not (isinstance(max_pieces, int) and 1 <= max_pieces <= 100_000):
         raise InputError("max_pieces", f"got {max_pieces!r}", "1 to 100000")
-    # both ends of the box must give a closed well (the float check raises otherwise)
+    # both ends of the box must give a closed well, away from gimbal lock
     for v in {lo, hi}:
+        gyro.check_initial_conditions(v, alpha_rate0, beta_rate0)
         _float_turning_points(gyro, v, alpha_rate0, beta_rate0)
 
     saved = ctx.prec
     try:
         ctx.prec = prec
         g = _Balls.of(gyro)
+        progress(f"mean drift at {prec} bits")
         pieces = _mean_drift_box(gyro, g, lo, hi, alpha_rate0, beta_rate0, max_pieces, box_rtol)
         bits_mean = prec
         # a point's mean drift is as tight as the precision allows: double it if needed
@@ -644,13 +679,15 @@ def validated_gimbal_drift(
                 break
             bits_mean *= 2
             ctx.prec = bits_mean
+            progress(f"mean drift at {bits_mean} bits")
             pieces = [_mean_drift_piece(gyro, g, (lo, lo), alpha_rate0, beta_rate0)]
         T = drift = steps = None
         bits = bits_mean
         if lo == hi:
             drift, steps, bits, note = _drift_over_T(
-                g, lo, alpha_rate0, beta_rate0, prec, target_width, order, max_prec
-            )
+                g, lo, alpha_rate0, beta_rate0, prec, target_width, order, max_prec,
+                max_steps, progress,
+            )  # fmt: skip
             ctx.prec = bits
             T = _first_approximation_period(g, arb(lo))
             bits = max(bits, bits_mean)

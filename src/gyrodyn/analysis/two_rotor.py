@@ -6,6 +6,7 @@ import math
 import warnings
 from dataclasses import dataclass, field
 
+from gyrodyn.errors import InputError
 from gyrodyn.fields import Quantity, repr_lines, variables
 from gyrodyn.models.two_rotor_gyrocompass import (
     Form,
@@ -204,6 +205,14 @@ def analyze_two_rotor(
         Warnings raised by the model (tuning (2.2), size of mu) are collected in
         ``warnings`` as well as emitted.
     """
+    if not 0.0 < abs(latitude_rad) < math.pi / 2:
+        raise InputError(
+            "latitude", f"got {math.degrees(latitude_rad):.6g} deg",
+            "0 < |latitude| < 90 deg for this analysis",
+            "It sets each form beside Koshlyakov's first approximation (4.11) and measures the "
+            "energy in the variables (2.1), both singular at the equator; the full form (1.2) "
+            "itself holds there, and its stability chart covers the equator",
+        )  # fmt: skip
     motion = Maneuver.circulation(
         latitude_rad, speed_m_s, period_s, initial_course_rad, "port", compass.earth
     )

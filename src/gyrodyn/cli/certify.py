@@ -54,6 +54,8 @@ def certify_two_rotor_cmd(
             )  # fmt: skip
         if not 53 <= prec <= 4096:
             raise InputError("--prec", f"got {prec}", "53 to 4096 bits")
+        if not prec <= max_prec <= 4096:
+            raise InputError("--max-prec", f"got {max_prec}", f"{prec} (--prec) to 4096 bits")
         if not 0 <= max_depth <= 16:
             raise InputError("--max-depth", f"got {max_depth}", "0 to 16")
         box: dict = parse_values(TWO_ROTOR_SPACE, values)
@@ -72,12 +74,20 @@ def certify_two_rotor_cmd(
     except GyrodynError as exc:
         fail(exc, option_names(TWO_ROTOR_SPACE))
     out = cert.to_dict()
+    out["box"] = {  # the box in the options' display units, beside box_si
+        k: [float(f"{float(TWO_ROTOR_SPACE[k].to_display(v)):.12g}") for v in ends]
+        for k, ends in cert.box.items()
+    }
     if as_json:
         echo_json(out)
         return
     t = Table(title=f"Two-rotor gyrocompass, form {form}: {cert.verdict.message}")
     t.add_column("quantity")
     t.add_column("enclosure")
+    for name, (lo, hi) in cert.box.items():  # every input the proof covers, as typed back
+        p = TWO_ROTOR_SPACE[name]
+        value = p.display_text(lo) if lo == hi else f"{p.display_text(lo)} .. {p.display_text(hi)}"
+        t.add_row(name, value)
     a1, a2 = decimal_interval(cert.A1, 15), decimal_interval(cert.A2, 15)
     t.add_row("A1 (3.9)", f"[{a1[0]}, {a1[1]}]")
     t.add_row("A2 (3.10)", f"[{a2[0]}, {a2[1]}]")

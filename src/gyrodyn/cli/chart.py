@@ -14,7 +14,7 @@ import typer
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
-from gyrodyn.cli.common import check_writable, echo_json, fail
+from gyrodyn.cli.common import check_writable, echo_json, fail, make_output_dir
 from gyrodyn.cli.spaces import option_names, parse_settings, parse_values, space_options
 from gyrodyn.errors import GyrodynError, InputError
 
@@ -81,8 +81,14 @@ def run_chart_cli(
         fixed = parse_values(space, given, labels)
         chart = Chart(model, ax, ay, fixed, choices, rtol=rtol, chunk_size=chunk,
                       max_points=max_points)  # fmt: skip
-        for path in (out, png, svg):
-            check_writable(path)
+        for path, option in ((out, "--out"), (png, "--png"), (svg, "--svg")):
+            check_writable(path, option=option)
+        check_writable(workdir, directory=True, option="--workdir")
+        make_output_dir(out.parent)  # the one directory check_writable allowed
+        work = workdir or out.with_name(out.name + ".parts")
+        if workdir is None:
+            check_writable(work, directory=True, option="--workdir")
+            _supersede_default_parts(work, chart.key())
         if dask_local is not None:
             from distributed import Client, LocalCluster
 
@@ -94,7 +100,6 @@ def run_chart_cli(
             client = Client(scheduler)
         if adaptive and (client is not None):
             raise InputError("--adaptive", "with a dask cluster", "in-process (it is fast)")
-        work = workdir or out.with_name(out.name + ".parts")
         bar = Progress(
             TextColumn("chart"), BarColumn(), MofNCompleteColumn(), TextColumn("chunks"),
             TimeRemainingColumn(), console=Console(stderr=True), transient=True,
@@ -120,7 +125,9 @@ def run_chart_cli(
             cluster.close()
     import xarray as xr
 
-    out.parent.mkdir(parents=True, exist_ok=True)
+    for path in (png, svg):
+        if path is not None:
+            make_output_dir(path.parent)  # the one directory check_writable allowed
     write_netcdf(ds, out)  # streamed from the chunk files: memory bounded by the chunk size
     ds = xr.open_dataset(out, engine="netcdf4", mask_and_scale=False)
     files = [str(out)]
@@ -147,10 +154,32 @@ def run_chart_cli(
     if as_json:
         echo_json(summary)
     else:
-        Console().print(
+        Console(soft_wrap=True).print(
             f"{chart.n_points} points; " + ", ".join(f"{k}: {v}" for k, v in counts.items())
         )
-        Console().print("wrote " + ", ".join(files))
+        Console(soft_wrap=True).print("wrote " + ", ".join(files))
+
+
+def _supersede_default_parts(work: Path, key: str) -> None:
+    """Empty the default chunk directory ``OUT.parts`` if it holds another chart's chunks.
+
+    ``OUT.parts`` belongs to ``OUT``: a new chart written to ``OUT`` (the everyday "same
+    file, new range") replaces the old one there, so the old chunks can no longer be resumed
+    and are removed. A directory the user named with ``--workdir`` is never touched (a chart
+    of another key is refused there).
+    """
+    import json
+    import shutil
+
+    spec = work / "chart.json"
+    if not spec.is_file():
+        return
+    try:
+        stored = json.loads(spec.read_text()).get("key")
+    except (OSError, ValueError):
+        stored = None
+    if stored != key:
+        shutil.rmtree(work)
 
 
 def register_model_chart(model, app: typer.Typer = chart_app) -> None:

@@ -20,9 +20,11 @@ __all__ = [
     "echo_json",
     "fail",
     "json_text",
+    "make_output_dir",
     "option_name",
     "parse_range",
     "progress_bar",
+    "run_duration",
     "voyage_from_options",
     "warn",
     "write_histories",
@@ -41,7 +43,7 @@ TurnRateOption = Annotated[
 OPTION_NAMES = {
     "rtol": "--rtol", "chunk_size": "--chunk", "form": "--form", "levels": "--levels",
     "max_points": "--max-points", "prec": "--prec", "max_prec": "--max-prec",
-    "max_depth": "--max-depth",
+    "max_depth": "--max-depth", "method": "--method", "ship speed": "--speed",
 }  # fmt: skip
 
 
@@ -89,31 +91,56 @@ def echo_json(obj) -> None:
     typer.echo(json_text(obj))
 
 
-def check_writable(path: Path | None, *, directory: bool = False) -> None:
+def check_writable(path: Path | None, *, directory: bool = False, option: str = "") -> None:
     """Refuse an output path that cannot be written, before anything is computed.
+
+    Only one directory is ever created for an output: the file's own directory (or, with
+    ``directory``, the output directory itself), and only where its parent exists; a path
+    under missing directories is refused, so a typo never builds a tree (at the filesystem's
+    root, say).
 
     Parameters
     ----------
     path : Path or None
         A file to write (or, with ``directory``, a directory to create or fill).
+    directory : bool
+        ``path`` is an output directory.
+    option : str
+        The option that named the path (``--out``), for the message.
     """
     import os
 
     if path is None:
         return
-    label = str(path)
+    label = f"{option}: {path}" if option else str(path)
     if directory:
         if path.exists() and not path.is_dir():
             raise InputError(label, "is a file, not a directory", "a directory path")
     elif path.is_dir():
         raise InputError(label, "is a directory", "a file path", "Name a file in it")
-    probe = path if directory and path.exists() else path.parent
-    while not probe.exists():
-        probe = probe.parent
+    own = path if directory else path.parent  # the one directory that may be created
+    probe = own if own.exists() else own.parent
+    if not probe.exists():
+        missing = probe
+        while not missing.parent.exists():
+            missing = missing.parent
+        if not missing.parent.is_dir():
+            raise InputError(label, f"{missing.parent} is a file, not a directory",
+                             "a writable path")  # fmt: skip
+        raise InputError(
+            label, f"the directory {missing} does not exist",
+            "a path whose directory exists, or whose directory's parent does (one directory "
+            "is created)", "Create the directories first, or check the path",
+        )  # fmt: skip
     if not probe.is_dir():
         raise InputError(label, f"{probe} is a file, not a directory", "a writable path")
     if not os.access(probe, os.W_OK | os.X_OK):
         raise InputError(label, f"{probe} is not writable", "a writable path")
+
+
+def make_output_dir(directory: Path) -> None:
+    """Create the one output directory that :func:`check_writable` allowed (not its parents)."""
+    directory.mkdir(exist_ok=True)
 
 
 def warn(messages) -> None:
@@ -161,18 +188,20 @@ def voyage_from_options(
     """
     from gyrodyn.scenarios.file import load_scenario
     from gyrodyn.scenarios.ship import SteadyTurn
-    from gyrodyn.units import parse_quantity
+    from gyrodyn.scenarios.space import RUN, SHIP
 
     if scenario is not None:
         sc = load_scenario(scenario)
         # the voyage's own values: name the file, not a flag the user did not give
         names = dict.fromkeys(("latitude", "ship speed"), f"--scenario {scenario}")
         return sc.maneuver, sc.duration_s, sc.name, names
-    lat = parse_quantity(latitude, "angle", "--latitude")
-    v = parse_quantity(speed, "speed", "--speed")
-    c = parse_quantity(course, "angle", "--course")
-    r = parse_quantity(turn_rate, "turn_rate", "--turn-rate")
-    names = {"latitude": "--latitude", "ship speed": "--speed"}
+    # every flag read and checked by its declaration (range, span of real voyages, reason)
+    lat = SHIP["latitude"].parse(latitude, "--latitude")
+    v = SHIP["speed"].parse(speed, "--speed")
+    c = RUN["course"].parse(course, "--course")
+    r = RUN["turn-rate"].parse(turn_rate, "--turn-rate")
+    names = {"latitude": "--latitude", "ship speed": "--speed", "course": "--course",
+             "turn rate": "--turn-rate"}  # fmt: skip
     try:
         maneuver = SteadyTurn(lat, v, c, r)
     except InputError as exc:
@@ -180,6 +209,17 @@ def voyage_from_options(
         raise as_option(exc, option) if option else exc from None
     label = f"{latitude}, {speed}, course {course}, turn {turn_rate}"
     return maneuver, default_duration_s, label, names
+
+
+def run_duration(text: str | None, default_s: float, source: str = "") -> float:
+    """The length of a ``simulate`` run: ``--duration`` read and checked, or ``default_s``
+    (a voyage file's own, checked too: ``source`` names the file), within the longest voyage
+    (:data:`gyrodyn.scenarios.space.MAX_VOYAGE_S`)."""
+    from gyrodyn.scenarios.space import RUN
+
+    if text is not None:
+        return RUN["duration"].parse(text, "--duration")
+    return float(RUN["duration"].check(default_s, source or "--duration"))
 
 
 def progress_bar(label: str, *, quiet: bool):
@@ -191,6 +231,25 @@ def progress_bar(label: str, *, quiet: bool):
         TimeRemainingColumn(), console=Console(stderr=True), transient=True,
         disable=quiet or not sys.stderr.isatty(),
     )  # fmt: skip
+
+
+def _csv_name(var) -> str:
+    """``name [units]``; a coded (flag) column lists its codes: ``status [0=OK 1=...]``."""
+    meanings = var.attrs.get("flag_meanings")
+    if meanings:
+        values = var.attrs.get("flag_values", range(len(str(meanings).split())))
+        codes = " ".join(f"{v}={m}" for v, m in zip(values, str(meanings).split(), strict=False))
+        return f"{var.name} [{codes}]"
+    units = var.attrs.get("units")
+    return f"{var.name} [{units}]" if units not in (None, "") else str(var.name)
+
+
+def csv_frame(ds):
+    """A dataset as a table whose headers carry units and the legends of coded columns."""
+    frame = ds.to_dataframe()
+    frame.columns = [_csv_name(ds[c]) for c in frame.columns]
+    frame.index.names = [_csv_name(ds[n]) if n in ds.coords else n for n in frame.index.names]
+    return frame
 
 
 def write_histories(run, out: Path, stem: str, fmt: str) -> list[str]:
@@ -215,14 +274,14 @@ def write_histories(run, out: Path, stem: str, fmt: str) -> list[str]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    out.mkdir(parents=True, exist_ok=True)
+    make_output_dir(out)
     ds = run.to_xarray()
     files = []
     if fmt in ("netcdf", "both"):
         ds.to_netcdf(out / f"{stem}.nc", engine="netcdf4")
         files.append(str(out / f"{stem}.nc"))
     if fmt in ("csv", "both"):
-        ds.to_dataframe().to_csv(out / f"{stem}.csv")
+        csv_frame(ds).to_csv(out / f"{stem}.csv")
         files.append(str(out / f"{stem}.csv"))
     fig, _ = run.plot()
     try:

@@ -19,7 +19,7 @@ from rich.table import Table
 
 from gyrodyn.cli.common import echo_json, fail, warn
 from gyrodyn.cli.spaces import option_names, parse_settings, parse_values, space_options
-from gyrodyn.errors import GyrodynError, GyrodynWarning, InputError
+from gyrodyn.errors import GyrodynError, GyrodynWarning, InputError, TuningWarning
 from gyrodyn.models.two_rotor_gyrocompass.space import TWO_ROTOR_SPACE
 
 __all__ = ["floquet_app", "floquet_summary"]
@@ -71,7 +71,9 @@ def floquet_two_rotor(
             )  # fmt: skip
     except GyrodynError as exc:
         fail(exc, names)
-    warn(w.message for w in caught)
+    # the tuning (2.2) is reported in the table and the JSON (tuning_ratio, warnings), not as
+    # a warning on every run of the paper's own compass
+    warn(w.message for w in caught if not issubclass(w.category, TuningWarning))
     out = result.to_dict()
     out["parameters"] = _display(TWO_ROTOR_SPACE, p)
     _emit(out, as_json, floquet_table)

@@ -15,6 +15,7 @@ from gyrodyn.cli.common import (
     echo_json,
     fail,
     progress_bar,
+    run_duration,
     voyage_from_options,
     write_histories,
 )
@@ -112,34 +113,28 @@ def simulate_gyroframe_cmd(
     """Simulate the gyroframe (Merkin 1961) on a voyage; write time histories and a plot."""
     import numpy as np
 
-    from gyrodyn.models.gyroframe import Gyroframe, TrihedronMotion, simulate_gyroframe
-    from gyrodyn.units import parse_quantity
+    from gyrodyn.models.gyroframe import (
+        RUN_PARAMETERS,
+        Gyroframe,
+        TrihedronMotion,
+        simulate_gyroframe,
+    )
 
     try:
-        check_writable(out, directory=True)  # before the run, not after it
+        check_writable(out, directory=True, option="--out")  # before the run, not after it
         if fmt not in ("netcdf", "csv", "both"):
             raise InputError("--format", f"got {fmt!r}", "netcdf, csv or both")
         if not (0 < rtol < 1e-3):
             raise InputError("--rtol", f"got {rtol!r}", "0 < rtol < 1e-3")
         p = parse_values(GYROFRAME_SPACE, values)
-        d = parse_quantity(damping, "angular_momentum", "--damping")
-        if not d >= 0:
-            raise InputError("--damping", f"got {damping!r}", "a damping >= 0 N*m*s")
+        d = RUN_PARAMETERS["damping"].parse(damping, "--damping")
         frame = Gyroframe(p["H"], p["mass"], p["arm"], damping_N_m_s=(d,) * 4)
         maneuver, total, label, _ = voyage_from_options(
             scenario, latitude, speed, course, turn_rate, default_duration_s=3 * 3600.0
         )
-        if duration is not None:
-            total = parse_quantity(duration, "time", "--duration")
-        offsets = [
-            parse_quantity(x, "angle", f"--{n}")
-            for x, n in (
-                (alpha0, "alpha0"),
-                (beta0, "beta0"),
-                (gamma0, "gamma0"),
-                (delta0, "delta0"),
-            )
-        ]
+        total = run_duration(duration, total, "" if scenario is None else f"--scenario {scenario}")
+        given = {"alpha0": alpha0, "beta0": beta0, "gamma0": gamma0, "delta0": delta0}
+        offsets = list(parse_values(RUN_PARAMETERS, given).values())
         motion = TrihedronMotion.from_maneuver(maneuver)
         motion = TrihedronMotion(motion.function, label)
         progress = progress_bar("simulating", quiet=as_json)
@@ -161,7 +156,10 @@ def simulate_gyroframe_cmd(
     tilt = float(np.degrees(np.max(np.abs(run.state[:, 1:3]))))  # beta, gamma
     azimuth = float(np.degrees(np.max(np.abs(run.state[:, 0]))))
     omega_over_nu = float(np.max(np.abs(run.omega_rad_s) / frame.nu_rad_s(run.v_m_s)))
+    inputs = {"voyage": label, **{k: float(f"{float(GYROFRAME_SPACE[k].to_display(v)):.12g}")
+                                 for k, v in p.items()}}  # fmt: skip
     summary = {
+        "inputs": inputs,
         "status": run.status.name,
         "message": run.message,
         "duration_s": float(run.t_s[-1]),
@@ -173,7 +171,11 @@ def simulate_gyroframe_cmd(
     if as_json:
         echo_json(summary)
     else:
-        c = Console()
+        c = Console(soft_wrap=True)
+        c.print(
+            f"voyage: {label}; frame H = {inputs['H']:.6g} N m s, m = {inputs['mass']:.6g} kg,"
+            f" l = {inputs['arm']:.6g} mm; damping {damping}"
+        )
         c.print(f"{run.message}; t = {summary['duration_s']:.6g} s")
         c.print(
             f"max |alpha| = {azimuth:.4g} deg, max |beta, gamma| = {tilt:.4g} deg; "

@@ -53,6 +53,19 @@ def _emit(obj: dict, as_json: bool, table_fn) -> None:
         Console(width=None if sys.stdout.isatty() else 140).print(table_fn(obj))
 
 
+class _Status:
+    """A spinner on stderr naming the step in progress (silent without a terminal)."""
+
+    def __init__(self, *, quiet: bool) -> None:
+        self.console = Console(stderr=True)
+        self.quiet = quiet or not sys.stderr.isatty()
+
+    def __call__(self, text: str):
+        from contextlib import nullcontext
+
+        return nullcontext() if self.quiet else self.console.status(text)
+
+
 @app.command()
 def reproduce(
     paper: Annotated[
@@ -83,20 +96,27 @@ def reproduce(
     try:
         if unknown:
             raise InputError("PAPER", f"unknown paper {unknown[0]!r}", "all, " + ", ".join(PAPERS))
-        check_writable(out, directory=True)
+        check_writable(out, directory=True, option="--out")
     except GyrodynError as exc:
         fail(exc)
     t_start = time.perf_counter()
-    results = {n: PAPERS[n]() for n in names}
+    status = _Status(quiet=as_json)
+    results = {}
+    for n in names:
+        with status(f"reproducing {n}"):
+            results[n] = PAPERS[n]()
     payload = results[names[0]] if len(names) == 1 else {"papers": results}
     if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
+        out.mkdir(exist_ok=True)  # its parent exists (check_writable)
         (out / "results.json").write_text(json.dumps(results, indent=2, allow_nan=False))
         from gyrodyn.report.figures import render_figures
         from gyrodyn.report.html import reproduction_page
         from gyrodyn.reproduce import FIGURES
 
-        drawn = {n: render_figures(n, FIGURES[n], out) for n in names} if figures else {}
+        drawn = {}
+        for n in names if figures else ():
+            with status(f"drawing the figures of {n}"):
+                drawn[n] = render_figures(n, FIGURES[n], out)
         (out / "index.html").write_text(reproduction_page(results, drawn), encoding="utf-8")
         manifest = {
             "papers": names,
@@ -136,13 +156,21 @@ def reproduce(
 
 @app.command("models")
 def models_cmd(as_json: JsonFlag = False) -> None:
-    """The built-in periodic models (for chart, floquet) and their parameter spaces: name,
-    unit, default, valid range and its reason, doc and source of every parameter."""
+    """The built-in models and their parameter spaces (periodic ones for chart and floquet,
+    and drift gimbal's): name, unit, default, valid range and its reason, doc and source of
+    every parameter."""
     from rich.table import Table
 
-    from gyrodyn.models.catalog import periodic_models
+    from gyrodyn.models.catalog import parameter_spaces, periodic_models
 
-    described = [m.describe() for m in periodic_models().values()]
+    periodic = periodic_models()
+    described = []
+    for name, (title, space) in parameter_spaces().items():
+        if name in periodic:
+            described.append({**periodic[name].describe(), "periodic": True})
+        else:
+            described.append({"name": name, "title": title, "periodic": False,
+                              **space.describe()})  # fmt: skip
     if as_json:
         echo_json({"models": described})
         return
@@ -172,6 +200,11 @@ def reference(
     docs/cli.md."""
     from gyrodyn.cli.reference import cli_reference, update_guide
 
+    try:
+        check_writable(out, option="--out")
+        check_writable(guide, directory=True, option="--guide")
+    except GyrodynError as exc:
+        fail(exc)
     text = cli_reference(app)
     if out is None:
         typer.echo(text, nl=False)

@@ -73,10 +73,10 @@ def cli_reference(app: typer.Typer, prog: str = "gyrodyn") -> str:
         "Generated from each model's parameter space (`gyrodyn models --json`).",
         "",
     ]
-    from gyrodyn.models.catalog import periodic_models
+    from gyrodyn.models.catalog import parameter_spaces
 
-    for model in periodic_models().values():
-        parts += [f"### `{model.name}`: {model.title}", "", model.space.markdown_table()]
+    for name, (title, space) in parameter_spaces().items():
+        parts += [f"### `{name}`: {title}", "", space.markdown_table()]
     return "\n".join(parts)
 
 
@@ -90,9 +90,9 @@ def _block(name: str) -> re.Pattern:
 
 def guide_tables() -> dict[str, str]:
     """The parameter table of every built-in model, by model name (Markdown)."""
-    from gyrodyn.models.catalog import periodic_models
+    from gyrodyn.models.catalog import parameter_spaces
 
-    return {name: m.space.markdown_table() for name, m in periodic_models().items()}
+    return {name: space.markdown_table() for name, (_, space) in parameter_spaces().items()}
 
 
 def update_guide(directory: Path) -> list[Path]:

@@ -64,7 +64,8 @@ def space_options(
         for p in params:
             ident = _identifier(p.name)
             # no square brackets: rich reads them as markup
-            text = f"{help_prefix}{p.long_name}, in {p.unit or 'pure numbers'}; {p.allowed}."
+            text = f"{help_prefix}{p.long_name}, in {p.unit or 'pure numbers'}; {p.allowed}"
+            text += f" (real instruments: {p.scope_text})." if p.scope_text else "."
             if p.source:
                 text += f" Default: {p.source}."
             ann = Annotated[str, typer.Option(p.option, help=text, show_default=True)]

@@ -17,6 +17,7 @@ from gyrodyn.cli.common import (
     echo_json,
     fail,
     progress_bar,
+    run_duration,
     voyage_from_options,
     warn,
     write_histories,
@@ -24,7 +25,7 @@ from gyrodyn.cli.common import (
 from gyrodyn.cli.gyroframe import simulate_app
 from gyrodyn.cli.spaces import parse_values, space_options
 from gyrodyn.errors import GyrodynError, GyrodynWarning, InputError
-from gyrodyn.models.two_rotor_gyrocompass.space import TWO_ROTOR, TWO_ROTOR_SPACE
+from gyrodyn.models.two_rotor_gyrocompass.space import INITIAL_STATE, TWO_ROTOR, TWO_ROTOR_SPACE
 
 __all__ = ["simulate_two_rotor_cmd"]
 
@@ -76,28 +77,28 @@ def simulate_two_rotor_cmd(
     import numpy as np
 
     from gyrodyn.models.two_rotor_gyrocompass import DEVIATION_NAMES, simulate_two_rotor
-    from gyrodyn.units import parse_quantity
 
     try:
-        check_writable(out, directory=True)  # before the run, not after it
+        check_writable(out, directory=True, option="--out")  # before the run, not after it
         if fmt not in ("netcdf", "csv", "both"):
             raise InputError("--format", f"got {fmt!r}", "netcdf, csv or both")
         if form not in ("simplified", "exact", "full"):
             raise InputError("--form", f"got {form!r}", "full, exact or simplified")
         if not (0 < rtol < 1e-3):
             raise InputError("--rtol", f"got {rtol!r}", "0 < rtol < 1e-3")
-        compass = TWO_ROTOR.compass(parse_values(TWO_ROTOR_SPACE, values))
+        compass_si = parse_values(TWO_ROTOR_SPACE, values)
+        compass = TWO_ROTOR.compass(compass_si)
+        compass_inputs = {
+            k: float(f"{float(TWO_ROTOR_SPACE[k].to_display(v)):.12g}")
+            for k, v in compass_si.items()
+        }
         maneuver, total, label, names = voyage_from_options(
             scenario, latitude, speed, course, turn_rate, default_duration_s=2 * 3600.0
         )
-        if duration is not None:
-            total = parse_quantity(duration, "time", "--duration")
+        total = run_duration(duration, total, "" if scenario is None else f"--scenario {scenario}")
         names["duration"] = "--duration"
-        angles = [
-            parse_quantity(x, "angle", f"--{n}")
-            for x, n in ((alpha0, "alpha0"), (beta0, "beta0"), (gamma0, "gamma0"),
-                         (delta0, "delta0"))
-        ]  # fmt: skip
+        given = {"alpha0": alpha0, "beta0": beta0, "gamma0": gamma0, "delta0": delta0}
+        angles = list(parse_values(INITIAL_STATE, given).values())
         names["initial state"] = "--alpha0/--beta0/--gamma0/--delta0"
         progress = progress_bar("simulating", quiet=as_json)
         with warnings.catch_warnings(record=True) as caught, progress:
@@ -121,6 +122,7 @@ def simulate_two_rotor_cmd(
     peak_deg = np.degrees(np.max(np.abs(run.angles_rad), axis=0))
     in_band = (run.nu_rad_s**2 < run.Omega_rad_s**2) & (run.Omega_rad_s**2 < run.p2_per_s2)
     summary = {
+        "inputs": {"voyage": label, **compass_inputs},
         "status": run.status.name,
         "message": run.message,
         "form": run.form,
@@ -137,6 +139,10 @@ def simulate_two_rotor_cmd(
         echo_json(summary)
     else:
         con = Console(soft_wrap=True)
+        con.print(
+            f"voyage: {label}; compass Pl = {compass_inputs['Pl']:.6g} gf cm, s = "
+            f"{compass_inputs['s']:.6g} gf cm, 2B = {compass_inputs['2B']:.6g} gf cm s"
+        )
         con.print(f"{run.message}; t = {summary['duration_s']:.6g} s ({run.system_name})")
         con.print(
             f"energy-norm amplification: max {summary['max_amplification']:.4g}, final "

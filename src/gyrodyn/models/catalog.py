@@ -1,10 +1,16 @@
-"""The built-in periodic models, by their command-line names (``gyrodyn models``)."""
+"""The built-in models, by their command-line names (``gyrodyn models``).
+
+:func:`periodic_models` lists the models that ``chart`` and ``floquet`` take;
+:func:`parameter_spaces` every model's parameter space, the gimbaled gyroscope's included.
+Both import only the light modules that declare the spaces, not the numerics.
+"""
 
 from __future__ import annotations
 
+from gyrodyn.parameters import ParameterSpace
 from gyrodyn.stability.model import PeriodicModel
 
-__all__ = ["periodic_models"]
+__all__ = ["parameter_spaces", "periodic_models"]
 
 
 def periodic_models() -> dict[str, PeriodicModel]:
@@ -14,3 +20,12 @@ def periodic_models() -> dict[str, PeriodicModel]:
 
     models = [TWO_ROTOR, GYROFRAME]
     return {m.name: m for m in models}
+
+
+def parameter_spaces() -> dict[str, tuple[str, ParameterSpace]]:
+    """Every built-in model's (title, parameter space), by its command-line name."""
+    from gyrodyn.models.gimbal_space import GIMBAL_SPACE
+
+    spaces = {name: (m.title, m.space) for name, m in periodic_models().items()}
+    spaces["gimbal"] = ("gimbaled astatic gyroscope, Kuzmina 1985 (drift gimbal)", GIMBAL_SPACE)
+    return spaces

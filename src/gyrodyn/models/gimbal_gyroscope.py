@@ -26,17 +26,24 @@ from scipy.integrate import quad, solve_ivp
 from scipy.optimize import brentq
 
 from gyrodyn.bounds.successive import CauchyProblem
-from gyrodyn.errors import InputError
+from gyrodyn.errors import InputError, NumericalError
+from gyrodyn.models.gimbal_space import (
+    _LOCK,
+    GIMBAL_PARAMETERS,
+    GRAM_FORCE_CM,
+    INITIAL_CONDITIONS,
+    LOCK_MARGIN_DEG,
+)
 
-__all__ = ["GRAM_FORCE_CM", "GimbalGyroscope", "NutationSolution"]
+# the parameter declarations are gimbal_space's (importable from here too)
+__all__ = [
+    "GRAM_FORCE_CM",
+    "GimbalGyroscope",
+    "NutationSolution",
+]
 
-#: 1 gf cm in N m (the papers' unit of torque; "g cm s" of angular momentum likewise).
-GRAM_FORCE_CM = 9.80665e-5
-
-
-def _positive(value: float, label: str, unit: str) -> None:
-    if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
-        raise InputError(label, f"got {value!r} {unit}", f"a finite number > 0 {unit}")
+_H, _I0, _B0, _D = GIMBAL_PARAMETERS
+_BETA0, _ALPHA_RATE0, _BETA_RATE0 = INITIAL_CONDITIONS
 
 
 @dataclass(frozen=True)
@@ -61,15 +68,17 @@ class GimbalGyroscope:
     D_kg_m2: float = 0.0
 
     def __post_init__(self) -> None:
-        _positive(self.H_N_m_s, "H (angular momentum)", "N m s")
-        _positive(self.I0_kg_m2, "I0 = A2 + C1 (inertia)", "kg m^2")
-        _positive(self.B0_kg_m2, "B0 = B1 + A (inertia)", "kg m^2")
-        if not math.isfinite(self.D_kg_m2) or self.I0_kg_m2 - self.D_kg_m2 <= 0:
+        for p, value in zip(GIMBAL_PARAMETERS, (self.H_N_m_s, self.I0_kg_m2, self.B0_kg_m2,
+                                                 self.D_kg_m2), strict=True):  # fmt: skip
+            if not isinstance(value, int | float):
+                raise InputError(p.name, f"got {value!r}", f"a number: {p.allowed}", p.reason)
+            p.check(value)
+        if self.I0_kg_m2 - self.D_kg_m2 <= 0:
             raise InputError(
-                "D = C1 - A - A1",
-                f"got {self.D_kg_m2!r} kg m^2 with I0 = {self.I0_kg_m2!r}",
+                "D",
+                f"{_D.display_text(self.D_kg_m2)} with I = {_I0.display_text(self.I0_kg_m2)}",
                 "D < I0, so that I(beta) = I0 - D cos^2(beta) > 0 at beta = 0",
-                "Negative moments of inertia are not physical",
+                "D = C1 - A - A1: negative moments of inertia are not physical",
             )
 
     @classmethod
@@ -87,6 +96,11 @@ class GimbalGyroscope:
         """Sect. 3's gyroscope: H = 6e3 g cm s, A2 + C1 = 6, B0 = 4 g cm s^2, D = 0."""
         return cls(6e3 * GRAM_FORCE_CM, 6.0 * GRAM_FORCE_CM, 4.0 * GRAM_FORCE_CM, 0.0)
 
+    @classmethod
+    def from_space(cls, values: dict) -> GimbalGyroscope:
+        """From SI values named as in :data:`GIMBAL_SPACE` (``H``, ``I``, ``B0``, ``D``)."""
+        return cls(*(float(values.get(p.name, p.default)) for p in GIMBAL_PARAMETERS))
+
     # ------------------------------------------------------------------------------------
     def inertia(self, beta_rad: ArrayLike) -> NDArray:
         """I(beta) = I0 - D cos^2(beta) (kg m^2)."""
@@ -94,14 +108,103 @@ class GimbalGyroscope:
 
     @staticmethod
     def check_beta(beta_rad: float) -> None:
-        """Refuse gimbal lock: at cos(beta) = 0 the rotor axis lies along the outer axis."""
-        if not math.isfinite(beta_rad) or abs(math.cos(beta_rad)) < 1e-9:
+        """Refuse gimbal lock: ``|beta0| <= 90 deg - LOCK_MARGIN_DEG`` (:data:`INITIAL_CONDITIONS`)."""
+        _BETA0.check(beta_rad)
+
+    # ------------------------------------------------------------------ the nutation's well
+    def well(self, beta0_rad: float, alpha_rate0: float, beta_rate0: float):
+        """``(s1, s2)``, the sines of the turning points of the nutation, or None where the
+        well does not close (closed form, no integration).
+
+        With s = sin(beta) the energy equation times 2 I(beta) is the quadratic
+        ``q(s) = 2 E I(s) - (p - H s)^2`` (``I(s) = I0 - D + D s^2``); beta'0 = 0 makes the
+        start a root. The well closes where q has two real roots and ``A = H^2 - 2 E D > 0``.
+        """
+        H, I0, B0, D = self.H_N_m_s, self.I0_kg_m2, self.B0_kg_m2, self.D_kg_m2
+        inertia = I0 - D * math.cos(beta0_rad) ** 2
+        E = 0.5 * inertia * alpha_rate0**2 + 0.5 * B0 * beta_rate0**2
+        sb = math.sin(beta0_rad)
+        c0 = inertia * B0 * beta_rate0**2
+        b1 = 2 * E * D * sb + H * inertia * alpha_rate0
+        A = H * H - 2 * E * D
+        if not (math.isfinite(A) and A > 0):
+            return None
+        wm = b1 / A
+        wh = math.sqrt(wm * wm + c0 / A)
+        if not math.isfinite(wh):
+            return None
+        return sb + wm - wh, sb + wm + wh
+
+    def check_initial_conditions(
+        self, beta0_rad: float, alpha_rate0: float, beta_rate0: float
+    ) -> None:
+        """Every initial condition in its range, and the nutation closing before gimbal lock.
+
+        The joint condition (the rates' binding bound): both turning points within
+        ``|beta| <= 90 deg - LOCK_MARGIN_DEG``. It bounds the nutation energy, hence the
+        rates, by about ``H^2 / I``; the message gives the allowed interval of the rate that
+        dominates the energy, the other one held.
+
+        Raises
+        ------
+        InputError
+            Naming ``beta0``, ``alpha-rate0`` or ``beta-rate0``.
+        """
+        _BETA0.check(beta0_rad)
+        _ALPHA_RATE0.check(alpha_rate0)
+        _BETA_RATE0.check(beta_rate0)
+        if alpha_rate0 == 0.0 and beta_rate0 == 0.0:
             raise InputError(
-                "beta0",
-                f"beta0 = {math.degrees(beta_rad):.6g} deg: gimbal lock (cos(beta0) = 0)",
-                "|beta0| < 90 deg",
-                "The nutation frequency H cos(beta0)/sqrt(I B0) vanishes there",
-            )
+                "alpha-rate0", "both initial rates are zero (no nutation, no drift)",
+                "a non-zero alpha-rate0 or beta-rate0",
+            )  # fmt: skip
+        if self._closes(beta0_rad, alpha_rate0, beta_rate0):
+            return
+        inertia = float(self.inertia(beta0_rad))
+        alpha_dominates = inertia * alpha_rate0**2 >= self.B0_kg_m2 * beta_rate0**2
+        p = _ALPHA_RATE0 if alpha_dominates else _BETA_RATE0
+        value = alpha_rate0 if alpha_dominates else beta_rate0
+
+        def ok(x: float) -> bool:
+            ad, bd = (x, beta_rate0) if alpha_dominates else (alpha_rate0, x)
+            return self._closes(beta0_rad, ad, bd)
+
+        lo, hi = self._rate_interval(ok, p.upper)
+        allowed = (
+            f"{p.display_text(lo)} < {p.name} < {p.display_text(hi)} at these beta0, H, I, B0, "
+            "D and the other rate"
+            if lo is not None
+            else f"no {p.name} at these beta0, H, I, B0, D and the other rate"
+        )
+        raise InputError(
+            p.name,
+            f"{p.display_text(value)}: the nutation reaches gimbal lock "
+            f"(|beta| > {90 - LOCK_MARGIN_DEG:g} deg) or does not close",
+            allowed,
+            "The turning points of beta must stay inside (-90, 90) deg",
+        )
+
+    def _closes(self, beta0_rad: float, alpha_rate0: float, beta_rate0: float) -> bool:
+        w = self.well(beta0_rad, alpha_rate0, beta_rate0)
+        limit = math.sin(_LOCK)
+        return w is not None and -limit <= w[0] and w[1] <= limit
+
+    @staticmethod
+    def _rate_interval(ok, cap: float) -> tuple[float | None, float | None]:
+        """The interval of rates around 0 where ``ok`` holds (bisection on each side)."""
+        if not ok(0.0):
+            return None, None
+        ends = []
+        for sign in (-1.0, 1.0):
+            good, bad = 0.0, sign * cap
+            if ok(bad):
+                ends.append(bad)
+                continue
+            for _ in range(60):
+                mid = 0.5 * (good + bad)
+                good, bad = (mid, bad) if ok(mid) else (good, mid)
+            ends.append(good)
+        return ends[0], ends[1]
 
     def nutation_frequency_rad_s(self, beta0_rad: float) -> float:
         """omega = H |cos(beta0)| / sqrt(I(beta0) B0) (rad/s), of the linearization (2.3)."""
@@ -245,13 +348,39 @@ class GimbalGyroscope:
         atol: float = 1e-16,
         method: str = "DOP853",
         t_eval: ArrayLike | None = None,
+        max_evaluations: int | None = None,
+        events=None,
     ):
-        """Integrate (2.1) from the given initial state; returns SciPy's solution object."""
+        """Integrate (2.1) from the given initial state; returns SciPy's solution object.
+
+        Parameters
+        ----------
+        max_evaluations : int, optional
+            Most evaluations of the right side: bounds the time of the integration;
+            :class:`~gyrodyn.errors.NumericalError` beyond it.
+        events : callable, optional
+            Passed to :func:`scipy.integrate.solve_ivp`.
+        """
         self.check_beta(beta0_rad)
         y0 = np.array([alpha0_rad, beta0_rad, alpha_rate0, beta_rate0], dtype=float)
+        fun = self.rhs
+        if max_evaluations is not None:
+            count = [0]
+
+            def fun(t, y):
+                count[0] += 1
+                if count[0] > max_evaluations:
+                    raise NumericalError(
+                        f"integrating (2.1) over {t_end_s:.6g} s with {method} needed more than "
+                        f"{max_evaluations} evaluations (stopped at t = {t:.6g} s)",
+                        "The nutation spends long near gimbal lock: try beta0 farther from "
+                        "90 deg or smaller rates",
+                    )
+                return self.rhs(t, y)
+
         return solve_ivp(
-            self.rhs, (0.0, t_end_s), y0, method=method, rtol=rtol, atol=atol,
-            t_eval=t_eval, dense_output=t_eval is None,
+            fun, (0.0, t_end_s), y0, method=method, rtol=rtol, atol=atol,
+            t_eval=t_eval, dense_output=t_eval is None, events=events,
         )  # fmt: skip
 
     def nutation(self, beta0_rad: float, alpha_rate0: float, beta_rate0: float):

@@ -24,7 +24,7 @@ from gyrodyn.constants.earth import EARTH, Earth
 from gyrodyn.errors import InputError
 from gyrodyn.fields import Quantity, to_dataset
 from gyrodyn.models._generated import gyroframe as _gen
-from gyrodyn.parameters import Parameter
+from gyrodyn.parameters import Parameter, ParameterSpace
 from gyrodyn.scenarios.kinematics import gyroframe_trihedron
 from gyrodyn.scenarios.ship import Maneuver
 
@@ -44,6 +44,10 @@ SINGULAR_TOLERANCE = 1e-6
 EVENT_DISTANCE = 1e-3
 
 _ILLUSTRATIVE = "the reproduction of Merkin 1961 (illustrative frame)"
+_FRAMES = (
+    "Within four orders of magnitude of the illustrative frame (H = 10 N m s, m = 10 kg, "
+    "l = 3.75 mm): the span of real gyroframes"
+)
 
 #: The frame's own parameters, declared once: their ranges check every :class:`Gyroframe`,
 #: and the periodic model's space (``gyroframe_circulation``) lists them.
@@ -51,16 +55,55 @@ FRAME_PARAMETERS = (
     Parameter(
         "H", "angular_momentum", "N*m*s", 10.0, "spin angular momentum of each gyro",
         _ILLUSTRATIVE, lower=0.0, lower_open=True, symbol="H", reason="The gyros spin",
+        scope_lower=1e-3, scope_upper=1e5, scope_reason=_FRAMES,
     ),
     Parameter(
         "mass", "mass", "kg", 10.0, "mass of the frame", _ILLUSTRATIVE, lower=0.0,
         lower_open=True, symbol="m", reason="A mass is positive",
+        scope_lower=1e-3, scope_upper=1e5, scope_reason=_FRAMES,
     ),
     Parameter(
         "arm", "length", "mm", 3.75e-3, "centre of mass below the suspension point",
         _ILLUSTRATIVE, lower=0.0, lower_open=True, symbol="l",
         reason="The frame is pendulous: the design law (5.1) divides by m l",
+        scope_lower=1e-6, scope_upper=10.0, scope_reason=_FRAMES,
     ),
+)  # fmt: skip
+
+_QUARTER = math.pi / 2
+_TURN = math.pi
+#: The options of a run (``simulate gyroframe``): the initial offsets from the design motion
+#: and the damping of sect. 7, each with its range and reason.
+RUN_PARAMETERS = ParameterSpace(
+    (
+        Parameter(
+            "alpha0", "angle", "deg", 0.0, "initial azimuth offset alpha", magnitude=True,
+            upper=_TURN, reason="An azimuth within half a turn either way",
+        ),
+        Parameter(
+            "beta0", "angle", "deg", 0.0, "initial tilt beta", magnitude=True, upper=_QUARTER,
+            upper_open=True,
+            reason="At |beta| = 90 deg the frame is in gimbal lock: the precession equations "
+            "(4.17) are singular",
+        ),
+        Parameter(
+            "gamma0", "angle", "deg", 0.0, "initial tilt gamma", magnitude=True, upper=_TURN,
+            reason="A rotation within half a turn either way",
+        ),
+        Parameter(
+            "delta0", "angle", "deg", 0.0, "initial offset eps - eps0", magnitude=True,
+            upper=_QUARTER, upper_open=True,
+            reason="eps stays between 0 and 90 deg, where the gyro axes are neither opposed "
+            "nor aligned",
+        ),
+        Parameter(
+            "damping", "angular_momentum", "N*m*s", 0.0,
+            "damping torque per angular rate (sect. 7)", lower=0.0,
+            reason="Damping dissipates: a non-negative coefficient", scope_upper=1e5,
+            scope_reason="At most the largest gyro's angular momentum per rad/s: beyond it "
+            "the frame is clamped, not damped",
+        ),
+    )
 )  # fmt: skip
 
 

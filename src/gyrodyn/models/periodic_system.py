@@ -752,8 +752,8 @@ def _parameter(name: str, table, problems: _Problems) -> Parameter | None:
     except ValueError:  # the default outside the range: the range's own text says why
         probe = object.__new__(Parameter)  # without __post_init__'s check, for its texts
         values = (name, kind, unit, default, *fields)
-        for f, v in zip(dataclasses.fields(Parameter), values, strict=True):
-            object.__setattr__(probe, f.name, v)
+        for i, f in enumerate(dataclasses.fields(Parameter)):  # later fields: their defaults
+            object.__setattr__(probe, f.name, values[i] if i < len(values) else f.default)
         shown = probe.display_text(default) if math.isfinite(default) else repr(default)
         problems.add(f"{key}.default", f"{shown} is outside the range", probe.allowed)
         return None

@@ -18,6 +18,14 @@ __all__ = [
     "plot_gimbal_drift",
 ]
 
+
+def _legend_outside(ax, **kwargs):
+    """The axes' legend to the right of the axes, where it cannot cover data (the figure's
+    constrained layout makes room for it)."""
+    return ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0,
+                     fontsize="small", **kwargs)  # fmt: skip
+
+
 _MS_PER_S = 1e3
 _MRAD_PER_RAD = 1e3
 _URAD_PER_RAD = 1e6
@@ -56,7 +64,7 @@ def plot_alpha_approximations(ds):
     ax.plot(t, ds["alpha_X1"].values * _MRAD_PER_RAD, color="C0", ls="--", label="$X_1$, (1.3)")
     ax.plot(t, ds["alpha_X2"].values * _MRAD_PER_RAD, color="C3", lw=1.0, label="$X_2$, (1.3)")
     ax.set_ylabel(r"$\alpha-\alpha^\circ$ (mrad)")
-    ax.legend(loc="lower left", ncols=3)
+    _legend_outside(ax)
     ax = axes[1]
     # |error| on a log axis: the two errors differ by the small parameter (about 30 times)
     floor = 1e-12
@@ -69,7 +77,7 @@ def plot_alpha_approximations(ds):
     ax.set_ylim(bottom=1e-3)
     ax.set_ylabel("error (urad)")
     ax.set_xlabel("time t (ms)")
-    ax.legend(loc="lower right")
+    _legend_outside(ax)
     T_ms = float(ds.attrs.get("T_s", t[-1] / _MS_PER_S)) * _MS_PER_S
     for ax in axes:
         _mark_T(ax, T_ms)
@@ -125,7 +133,7 @@ def plot_bound_band(ds):
             capsize=4, label="published enclosure (3.2) at T",
         )  # fmt: skip
     ax.set_ylabel(r"$\alpha-\alpha^\circ$ (mrad)")
-    ax.legend(loc="lower left", fontsize="small")
+    _legend_outside(ax)
     if node.any():
         _inset_at_end(ax, t, exact, x2, lo, hi, node, ds, pub)
     ax = axes[1]
@@ -145,7 +153,7 @@ def plot_bound_band(ds):
     ax.set_ylim(bottom=1e-3)
     ax.set_ylabel("distance from $X_2$ (urad)")
     ax.set_xlabel("time t (ms)")
-    ax.legend(loc="lower right", fontsize="small")
+    _legend_outside(ax)
     for ax in axes:
         ax.grid(True, lw=0.3)
     fig.suptitle(
@@ -181,8 +189,8 @@ def _inset_at_end(ax, t, exact, x2, lo, hi, node, ds, pub) -> None:
     pad = 0.1 * (yhi - ylo)
     inset.set_ylim((ylo - pad) * _MRAD_PER_RAD, (yhi + pad) * _MRAD_PER_RAD)
     inset.set_xlim(t[k] - 0.06 * span, t[k] + 0.03 * span)
-    inset.tick_params(labelsize="x-small")
-    inset.set_title(f"near t = {t[k]:.3f} ms: t (ms), alpha - alpha0 (mrad)", fontsize="x-small")
+    inset.tick_params(labelsize="small")
+    inset.set_title(f"near t = {t[k]:.3f} ms (mrad)", fontsize="small")
     inset.grid(True, lw=0.3)
 
 
@@ -207,7 +215,7 @@ def _draw_rates(axes, labels, value, lower, upper, published) -> None:
         text = f"[{lower[k]:.4f}, {upper[k]:.4f}]" if math.isfinite(lower[k]) else f"{value[k]:.4f}"
         axes[0].annotate(
             text, (value[k], y[k]), xytext=(0, 7), textcoords="offset points", ha="center",
-            fontsize="x-small",
+            fontsize="small",
         )  # fmt: skip
 
 
@@ -229,7 +237,9 @@ def _rates_figure(labels, value, lower, upper, published, title):
     # the right panel zooms on our own estimates (the published enclosure is 8 times wider)
     ours = [k for k in range(len(labels)) if not published[k]]
     lo, hi = lower[ours], upper[ours]
-    ends = np.concatenate([value[ours], lo[np.isfinite(lo)], hi[np.isfinite(hi)]])
+    # with the printed point values (not the printed enclosure): no marker cut at the edge
+    points = [k for k in range(len(labels)) if published[k] and not math.isfinite(lower[k])]
+    ends = np.concatenate([value[ours], value[points], lo[np.isfinite(lo)], hi[np.isfinite(hi)]])
     pad = 0.08 * (ends.max() - ends.min() or 1.0)
     axes[1].set_xlim(ends.min() - pad, ends.max() + pad)
     axes[1].set_title("zoom on this reproduction's values", fontsize="small")

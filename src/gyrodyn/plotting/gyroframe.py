@@ -7,6 +7,13 @@ import numpy as np
 __all__ = ["plot_damped_response", "plot_first_integral", "plot_gyroframe_trajectory"]
 
 
+def _legend_outside(ax, **kwargs):
+    """The axes' legend to the right of the axes, where it cannot cover data (the figure's
+    constrained layout makes room for it)."""
+    return ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0,
+                     fontsize="small", **kwargs)  # fmt: skip
+
+
 def plot_gyroframe_trajectory(trajectory, *, title: str | None = None):
     """Angles, gyro angle error, trihedron rate against nu, and the first integral.
 
@@ -73,11 +80,11 @@ def plot_first_integral(ds):
         t_h, ds["epsilon_minus_epsilon0"], color="C3", label=r"$\varepsilon-\varepsilon_0$"
     )
     axes[0].set_ylabel("angle (deg)")
-    axes[0].legend(loc="upper right", ncols=2, fontsize="small")
+    _legend_outside(axes[0])
     axes[1].plot(t_h, ds["beta"], color="C1", label=r"$\beta$")
     axes[1].plot(t_h, ds["gamma"], color="C2", label=r"$\gamma$")
     axes[1].set_ylabel("tilt (deg)")
-    axes[1].legend(loc="upper right", ncols=2, fontsize="small")
+    _legend_outside(axes[1])
     rtol = float(ds.attrs.get("rtol", np.nan))
     axes[2].plot(t_h, ds["V_relative_variation"], color="C4", label=r"$(V(t)-V(0))/W(0)$")
     if np.isfinite(rtol):
@@ -90,7 +97,7 @@ def plot_first_integral(ds):
                 label="integrator rtol" if sign > 0 else None,
             )
     axes[2].set_ylabel("relative variation of V (1)")
-    axes[2].legend(loc="upper left", ncols=2, fontsize="small")
+    _legend_outside(axes[2])
     axes[2].set_xlabel("time (h)")
     for ax in axes:
         ax.grid(True, lw=0.3)
@@ -147,14 +154,14 @@ def plot_damped_response(ds):
         for j, (name, tex) in enumerate(names):
             axes[k].plot(t_h, c[name], color=f"C{j}", label=tex)
         axes[k].set_ylabel("angle (deg)")
-        axes[k].legend(loc="best", ncols=4, fontsize="small")
+        _legend_outside(axes[k])
         color = f"C{k + 4}"
         axes[-1].semilogy(t_h, c["deviation"], color=color, label=f"{ratio}, simulated")
         axes[-1].semilogy(
             t_h, c["deviation_linear"], color=color, ls=":", lw=1.5, label=f"{ratio}, linearized"
         )
     axes[-1].set_ylabel(r"max($|\alpha|,|\beta|,|\gamma|$) (deg)")
-    axes[-1].legend(loc="lower left", fontsize="small")
+    _legend_outside(axes[-1])
     axes[-1].set_xlabel("time (h)")
     for ax in axes:
         ax.grid(True, lw=0.3)

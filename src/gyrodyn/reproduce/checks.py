@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
+
+#: The verdicts of a check (``Check.status``).
+STATUSES = ("ok", "failed", "misprint")
 
 
 @dataclass(frozen=True)
@@ -11,6 +14,13 @@ class Check:
 
     ``ok`` is decided by ``tolerance``, which states its own basis (printed digits, a
     method's error), never tuned to the result.
+
+    ``status`` refines ``ok``: ``"ok"`` (the published value is reproduced), ``"failed"``
+    (it is not, and nothing explains why: the run fails) or ``"misprint"`` (the value as
+    printed differs from the computed one because the print is wrong; ``note`` gives the
+    evidence: what is printed, what is derived, how it was decided). A misprint is not a
+    failure of the run (``ok`` stays true, for the callers that only read ``ok``) and is not
+    counted among the reproduced values. Left empty, it follows ``ok``.
     """
 
     name: str
@@ -21,9 +31,31 @@ class Check:
     tolerance: str
     rel_diff: float | None = None
     note: str = ""
+    status: str = ""
+
+    def __post_init__(self):
+        status = self.status or ("ok" if self.ok else "failed")
+        if status not in STATUSES:
+            raise ValueError(f"status must be one of {STATUSES}, not {status!r}")
+        if status == "misprint" and not self.note:
+            raise ValueError(f"misprint {self.name!r} needs its evidence in the note")
+        if (status == "failed") == bool(self.ok):
+            raise ValueError(f"status {status!r} contradicts ok={self.ok} in {self.name!r}")
+        object.__setattr__(self, "status", status)
 
     def to_dict(self) -> dict:
         return asdict(self)
+
+    def as_misprint(self) -> Check:
+        """This check with status ``"misprint"`` where it holds (a failed check stays failed:
+        the misprint's evidence must hold for the reading to count)."""
+        return replace(self, status="misprint") if self.ok else self
+
+
+def status_of(check: dict) -> str:
+    """The status of a check's dict (``results.json``), also for dicts written before
+    ``status`` existed (then it follows ``ok``)."""
+    return check.get("status") or ("ok" if check.get("ok") else "failed")
 
 
 def rel_diff(computed: float, published: float) -> float:

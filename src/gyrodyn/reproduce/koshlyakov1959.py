@@ -36,6 +36,7 @@ from gyrodyn.reproduce.checks import (
     check_dicts,
     compare_digits,
     compare_rel,
+    rel_diff,
 )
 from gyrodyn.reproduce.figures import Figure
 from gyrodyn.scenarios.ship import Maneuver
@@ -590,6 +591,47 @@ class PhysicalParameters(SectionResult):
         }
 
 
+def _p2_check(op: OperatingPoint, p2_phys: float, implied_2B: float, earth: Earth) -> Check:
+    """p^2 of (4.4) from the printed Pl, s, 2B against the printed p^2: a misprint where the
+    gap exceeds what 1959's Earth constants explain and the printed matrix (4.16) is
+    reproduced from the printed p^2 but not from the p^2 of the printed Pl, s, 2B."""
+    P = PUBLISHED
+    pub = np.array(P["matrix_4_16"])
+
+    def worst(p2: float) -> float:  # the largest relative error of (4.16) computed with p2
+        hl = HighLatitudeCompass.from_paper(
+            p2, P["Omega0_sq"], P["nu2"], op.latitude_rad, op.period_s, earth.rate_rad_s
+        )
+        return float(np.max(np.abs(hl.first_approximation().monodromy - pub) / np.abs(pub)))
+
+    rtol, matrix_rtol = 5e-3, 1e-3  # as nu^2 (constants of 1959) and as (4.16)
+    d = rel_diff(p2_phys, P["p2"])
+    with_printed, with_physical = worst(P["p2"]), worst(p2_phys)
+    misprint = d > rtol and with_printed <= matrix_rtol < with_physical
+    note = (
+        f"printed: p^2 = {P['p2']:.4e} 1/s^2 beside Pl = {P['Pl_gf_cm']:g} g cm, "
+        f"s = {P['s_gf_cm']:g} g cm, 2B = {P['2B_gf_cm_s']:.3g} g cm s; derived: "
+        f"Pl s/(2B sin phi)^2 = {p2_phys:.5e} ({100 * (p2_phys / P['p2'] - 1):+.2f}%), which "
+        f"needs 2B = {implied_2B / GRAM_FORCE_CM_N_M:.4g} g cm s; decided by (4.16): computed "
+        f"with the printed p^2 no element is more than {with_printed:.1e} (relative) off the "
+        f"print, with the p^2 of the printed 2B up to {with_physical:.1e}, so the paper "
+        "computed with the printed p^2 and the printed 2B (or s) is the misprint; no choice "
+        "of Earth constants closes the gap (see discrepancy)."
+    )
+    return Check(
+        "p^2 = Pl s/(2B sin phi)^2 from the printed Pl, s, 2B",
+        "(4.4), sect. 4",
+        P["p2"],
+        p2_phys,
+        bool(d <= rtol or misprint),
+        f"rel <= {rtol:g} (differences of g, R between 1959 and today); else a misprint "
+        f"if (4.16) is reproduced (rel <= {matrix_rtol:g}) from the printed p^2 only",
+        d,
+        note,
+        "misprint" if misprint else "",
+    )
+
+
 def physical_parameters(op: OperatingPoint, earth: Earth = EARTH) -> PhysicalParameters:
     """Sect. 2 and 4: p^2 = Pl s/(2B sin phi)^2, Omega0^2 = (2/pi mu omega)^2 and nu^2 = g/R
     (2.4) recomputed from the printed Pl, s, 2B and 30 kn, and the 2B, mu and speed that the
@@ -643,6 +685,7 @@ def physical_parameters(op: OperatingPoint, earth: Earth = EARTH) -> PhysicalPar
             5e-5,
             "5 printed digits: confirms the paper's constants",
         ),
+        _p2_check(op, p2_phys, implied_2B, earth),
     )
     return PhysicalParameters(
         checks=checks,

@@ -303,7 +303,7 @@ def second_approximation(
             1e-4,
             "4 printed digits",
             MISPRINTS["alpha^(2)"],
-        )
+        ).as_misprint()  # printed 7.695e-8: only the exponent's repair is reproduced
     )
     # weight of beta'0^2 in alpha^(2)(T): from the hierarchy at (0, 1) vs (1, 0)
     problem, ts, tau = gyro.scaled_problem(beta0), r.time_scale_s, r.T / r.time_scale_s

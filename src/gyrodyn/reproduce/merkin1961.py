@@ -353,7 +353,7 @@ def first_integral() -> FirstIntegral:
         V,
         MISPRINTS["(6.4)"] + " Equal up to the constant of (6.2).",
         up_to_constant=(s.alpha, s.beta, s.gamma, s.delta),
-    )
+    ).as_misprint()  # the printed sign is wrong: the repaired (6.4) is what agrees
     return FirstIntegral(checks=(spring, integral))
 
 
@@ -394,7 +394,8 @@ def quadratic_form_section(qf) -> QuadraticFormResult:
                 continue
             agree = trig_equal(printed, derived)
             note = ""
-            if key in ("alpha_gamma", "beta_gamma"):
+            misprinted = key in ("alpha_gamma", "beta_gamma")
+            if misprinted:
                 note = MISPRINTS["(6.5)"]
             checks.append(
                 Check(
@@ -402,10 +403,11 @@ def quadratic_form_section(qf) -> QuadraticFormResult:
                     "(6.5)",
                     _s(printed),
                     _s(derived),
-                    bool(agree) or key in ("alpha_gamma", "beta_gamma"),
+                    bool(agree) or misprinted,
                     "identical" if agree else "misprint identified; the derivation decides",
                     None,
                     note,
+                    "misprint" if misprinted and not agree else "",
                 )
             )
     linear = all(g == 0 for g in qf.gradient)

@@ -77,7 +77,7 @@ from gyrodyn.scenarios.ship import (
     Oscillation,
     ShipOscillation,
 )
-from gyrodyn.scenarios.space import SHIP
+from gyrodyn.scenarios.space import MAX_VOYAGE_S, RUN, SHIP, VOYAGE_REASON
 from gyrodyn.units import parse_quantity
 
 __all__ = ["Scenario", "ScenarioError", "load_scenario", "parse_scenario"]
@@ -127,6 +127,8 @@ class ScenarioError(InputError):
 
     def __str__(self) -> str:
         n = len(self.problems)
+        if n == 1:  # one problem: one line, already naming the file and the key
+            return self.problems[0]
         header = (
             f"{self.source}: {n} problem{'' if n == 1 else 's'} in the scenario file "
             "(legs are counted from 0):"
@@ -240,6 +242,18 @@ def _positive(
     return value
 
 
+def _declared(problems: _Problems, value: float | None, where: str, parameter) -> float | None:
+    """``value`` checked by its declaration (:data:`SHIP`, :data:`RUN`: range and span of real
+    voyages), or None with the problem recorded."""
+    if value is None:
+        return None
+    try:
+        return float(parameter.check(value, where))
+    except InputError as exc:
+        problems.add_error(where, exc)
+        return None
+
+
 def _check_keys(problems: _Problems, table: dict, known: tuple[str, ...], path: str, what: str):
     """Record every key of ``table`` that is not in ``known``, suggesting the closest one."""
     for key in table:
@@ -331,6 +345,7 @@ def _straight_leg(problems, leg, path, state):
         if "duration" in leg
         else _missing(problems, path, "duration", "a duration, e.g. duration = '30 min'")
     )
+    duration = _declared(problems, duration, f"{path}.duration", RUN["duration"])
     if duration is None:
         return None
     return Leg.straight(duration), f"straight for {duration:.6g} s"
@@ -342,6 +357,7 @@ def _circulation_leg(problems, leg, path, state):
         if "period" in leg
         else _missing(problems, path, "period", "the time of one circle, e.g. period = '4 min'")
     )
+    period = _declared(problems, period, f"{path}.period", SHIP["circulation-period"])
     direction = (
         _direction(problems, leg, path, ("port", "starboard"))
         if "direction" in leg
@@ -370,6 +386,8 @@ def _circulation_leg(problems, leg, path, state):
         sign = -1.0 if direction == "port" else 1.0
         state.course += sign * _TWO_PI * count
     if period is None or direction is None or count is None:
+        return None
+    if _declared(problems, count * period, f"{path} (count x period)", RUN["duration"]) is None:
         return None
     sign = -1.0 if direction == "port" else 1.0
     summary = (
@@ -425,10 +443,15 @@ def _turn_leg(problems, leg, path, state):
     duration: float | None = None
     if timing == "rate":
         rate = _positive(problems, leg, "rate", path, "turn_rate", "rate of turn")
+        rate = _declared(problems, rate, f"{path}.rate", RUN["turn-rate"])
         if rate is not None and angle is not None:
             duration = abs(angle) / rate
     elif timing == "duration":
         duration = _positive(problems, leg, "duration", path, "time", "duration")
+        if duration is not None and angle is not None:  # the rate it takes
+            if _declared(problems, angle / duration, f"{path}.duration", RUN["turn-rate"]) is None:
+                duration = None
+    duration = _declared(problems, duration, f"{path}.duration", RUN["duration"])
     if angle is None or duration is None or course_before is None:
         return None
     side = "port" if angle < 0 else "starboard"
@@ -455,6 +478,7 @@ def _speed_leg(problems, leg, path, state):
         if target is not None and target < 0:
             problems.add(f"{path}.to_speed", f"got {leg['to_speed']!r}", "a speed >= 0")
             target = None
+        target = _declared(problems, target, f"{path}.to_speed", SHIP["speed"])
         if target is not None and speed_before is not None:
             delta = target - speed_before
     elif which == "by":
@@ -477,14 +501,26 @@ def _speed_leg(problems, leg, path, state):
                 f"a change >= {-speed_before / _KNOT_M_S:.6g} kn, so that the speed stays >= 0",
             )
             delta = None
+        elif (
+            which == "by"
+            and _declared(problems, max(speed_before + delta, 0.0), f"{path}.by", SHIP["speed"])
+            is None
+        ):
+            delta = None
     state.speed = None if delta is None or speed_before is None else speed_before + delta
     duration: float | None = None
     if timing == "acceleration":
         acc = _positive(problems, leg, "acceleration", path, "acceleration", "acceleration")
+        acc = _declared(problems, acc, f"{path}.acceleration", RUN["acceleration"])
         if acc is not None and delta is not None:
             duration = abs(delta) / acc
     elif timing == "duration":
         duration = _positive(problems, leg, "duration", path, "time", "duration")
+        if duration is not None and delta is not None:  # the acceleration it takes
+            implied = abs(delta) / duration
+            if _declared(problems, implied, f"{path}.duration", RUN["acceleration"]) is None:
+                duration = None
+    duration = _declared(problems, duration, f"{path}.duration", RUN["duration"])
     if delta is None or duration is None or speed_before is None:
         return None
     summary = (
@@ -546,6 +582,7 @@ def _read_options(problems: _Problems, data: dict) -> tuple[bool, float | None, 
     duration = None
     if "duration" in options:
         duration = _positive(problems, options, "duration", "options", "time", "duration")
+        duration = _declared(problems, duration, "options.duration", RUN["duration"])
     lever_arm = None
     if "lever_arm" in options:
         lever_arm = _quantity(problems, options, "lever_arm", "options", "length")
@@ -720,6 +757,12 @@ def parse_scenario(text: str, source: str = "<string>", *, earth: Earth = EARTH)
                 "repeated legs that end on the initial course (mod 360 deg) and speed",
                 "Add a turn or speed leg that closes the cycle, or set repeat = false",
             )
+    total = sum(leg.duration_s for leg in legs)
+    if complete and duration is None and not repeat and total > MAX_VOYAGE_S:
+        problems.add(
+            "legs", f"the legs last {total / 86400:.6g} days in all",
+            f"a voyage of at most {MAX_VOYAGE_S / 86400:g} days", VOYAGE_REASON,
+        )  # fmt: skip
     maneuver = None
     if not problems.items:
         try:

@@ -119,7 +119,7 @@ def floquet_monodromy(
                 "method",
                 f"A(t) is not a trigonometric polynomial with <= {MAX_HARMONICS} harmonics to "
                 "within rtol",
-                "method='auto' or a Runge-Kutta method",
+                "auto (the fastest path that meets rtol) or a Runge-Kutta method such as dopri5",
             )
         method = "dopri5"
     return monodromy(system.matrix, system.period_s, rtol=rtol, method=method)

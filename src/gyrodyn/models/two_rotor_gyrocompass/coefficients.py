@@ -72,19 +72,44 @@ def _speed_limits(
     cos_e = cos_eps0_tuned(V, e.rate_rad_s, e.radius_m) if tuned else compass.cos_eps0(V)
     worst = float(np.max(cos_e))
     if worst >= 1.0:
-        limit = (
-            "V < R u (eq. (1.1) with (2.2))"
-            if tuned
-            else f"V < 2Bg/Pl = {float(np.min(np.asarray(compass.spin_momentum_N_m_s) * e.gravity_m_s2 / np.asarray(compass.pendulous_moment_N_m))):.6g} m/s"
-        )
+        ceiling = (
+            np.asarray(e.equatorial_speed_m_s) if tuned
+            else np.asarray(compass.spin_momentum_N_m_s) * e.gravity_m_s2
+            / np.asarray(compass.pendulous_moment_N_m)
+        )  # fmt: skip
+        ceiling_m_s = float(np.min(ceiling))
+        limit = "V < R u (eq. (1.1) with (2.2))" if tuned else f"V < 2Bg/Pl = {ceiling_m_s:.6g} m/s"
         raise InputError(
             "ship speed",
             f"cos(eps0) = Pl V/(2Bg) reaches {worst:.6g} > 1 in (1.1) (absolute speed V up to "
             f"{float(np.max(V)):.6g} m/s): the rotors cannot settle, the compass has no equilibrium",
             limit,
-            "Reduce the ship speed, or increase 2B / decrease Pl",
+            _speed_advice(float(np.max(V)), float(np.max(ship_speed)), ceiling_m_s, tuned),
         )
     return sin2_eps0(cos_e), ship_speed
+
+
+def _speed_advice(V_m_s: float, ship_m_s: float, ceiling_m_s: float, tuned: bool) -> str:
+    """What to change when V = |v_ship + R u cos(phi) East| passes the ceiling of (1.1).
+
+    The advice fits the term that dominates V: where the Earth's own part R u cos(phi) (near
+    the equator) leaves no room below the ceiling, no ship speed helps.
+    """
+    earth = max(V_m_s - ship_m_s, 0.0)  # V's part that the Earth's rotation gives
+    room = ceiling_m_s - earth
+    compass = "a higher latitude" if tuned else "increase 2B / decrease Pl, or a higher latitude"
+    if room <= 0.0:
+        return (
+            f"V is the Earth's rotation R u cos(phi) = {earth:.6g} m/s here, alone beyond the "
+            f"limit: no ship speed helps; {compass}"
+        )
+    slower = f"a ship speed below {room:.4g} m/s ({room * 3600 / 1852:.4g} kn)"
+    if earth >= ship_m_s:
+        return (
+            f"V is dominated by the Earth's rotation R u cos(phi) = {earth:.6g} m/s, which "
+            f"leaves room for {slower}; or {compass}"
+        )
+    return f"Reduce the ship speed (to {slower}), or increase 2B / decrease Pl"
 
 
 def _check_form(form: str) -> None:
@@ -269,13 +294,17 @@ def _full(
     _speed_limits(compass, motion, tuned=False)
 
     # z = D y with the constant scaling of (2.1) at the initial point: the state is then
-    # comparable with x of the other forms and the error control sees balanced entries.
+    # comparable with x of the other forms and the error control sees balanced entries. The
+    # scaling is a similarity (no multiplier depends on it); at the equator, where (2.1) is
+    # singular but (1.2) is not, sin(phi0) = 0 gives way to 1.
+    sin_phi0 = np.sin(phi0)
+    sin_phi0 = np.where(sin_phi0 == 0.0, 1.0, sin_phi0)
     d = np.stack(
         np.broadcast_arrays(
             1.0 / (e.equatorial_speed_m_s * np.cos(phi0)),
             1.0,
             1.0,
-            1.0 / (np.asarray(compass.spin_momentum_N_m_s) * np.sin(phi0)),
+            1.0 / (np.asarray(compass.spin_momentum_N_m_s) * sin_phi0),
         ),
         axis=-1,
     )

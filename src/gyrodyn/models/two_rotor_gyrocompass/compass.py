@@ -30,6 +30,10 @@ _MU_LIMIT = 0.3
 
 
 _SECT4 = "Koshlyakov 1959, sect. 4"
+_INSTRUMENTS = (
+    "Within three to four orders of magnitude of the paper's compass (Pl = 4550 g cm, "
+    "s = 200 g cm, 2B = 21e4 g cm s): the span of real gyrocompasses"
+)
 
 #: The compass's own parameters, declared once: their ranges check every compass
 #: (:class:`TwoRotorGyrocompass`), and the model's parameter space (``space.py``) lists them.
@@ -38,16 +42,22 @@ COMPASS_PARAMETERS = (
         "Pl", "torque", "gf*cm", 4550 * GRAM_FORCE_CM_N_M, "pendulous moment", _SECT4,
         lower=0.0, lower_open=True, symbol="Pl",
         reason="The sphere's centre of mass is below its suspension (g = gram-force)",
+        scope_lower=1 * GRAM_FORCE_CM_N_M, scope_upper=1e7 * GRAM_FORCE_CM_N_M,
+        scope_reason=_INSTRUMENTS,
     ),
     Parameter(
         "s", "torque", "gf*cm", 200 * GRAM_FORCE_CM_N_M, "spring stiffness", _SECT4,
         lower=0.0, lower_open=True, symbol="s",
         reason="The spring between the rotors' frames restores (g = gram-force)",
+        scope_lower=1e-3 * GRAM_FORCE_CM_N_M, scope_upper=1e7 * GRAM_FORCE_CM_N_M,
+        scope_reason=_INSTRUMENTS,
     ),
     Parameter(
         "2B", "angular_momentum", "gf*cm*s", 21e4 * GRAM_FORCE_CM_N_M,
         "angular momentum of both rotors", _SECT4, lower=0.0, lower_open=True, symbol="2B",
         reason="The rotors spin (g = gram-force)",
+        scope_lower=1e2 * GRAM_FORCE_CM_N_M, scope_upper=1e9 * GRAM_FORCE_CM_N_M,
+        scope_reason=_INSTRUMENTS,
     ),
 )  # fmt: skip
 _PL, _S, _2B = COMPASS_PARAMETERS

@@ -7,6 +7,7 @@ the certification boxes and the guide's table are generated from :data:`TWO_ROTO
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import TYPE_CHECKING
 
@@ -17,7 +18,7 @@ from gyrodyn.models.two_rotor_gyrocompass.compass import (
     TwoRotorGyrocompass,
     _check_transformable_latitude,
 )
-from gyrodyn.parameters import Choice, ParameterSpace
+from gyrodyn.parameters import Choice, Parameter, ParameterSpace
 from gyrodyn.scenarios.space import circulation_parameters
 from gyrodyn.stability.model import PeriodicModel
 
@@ -27,7 +28,7 @@ if TYPE_CHECKING:  # the equations load when a system is built: the CLI's option
     from gyrodyn.scenarios.ship import Maneuver
     from gyrodyn.stability.floquet import LinearPeriodicSystem
 
-__all__ = ["FORMS", "TWO_ROTOR", "TWO_ROTOR_SPACE", "TwoRotorModel"]
+__all__ = ["FORMS", "INITIAL_STATE", "TWO_ROTOR", "TWO_ROTOR_SPACE", "TwoRotorModel"]
 
 _SECT4 = "Koshlyakov 1959, sect. 4"
 
@@ -45,6 +46,25 @@ TWO_ROTOR_SPACE = ParameterSpace(
         *COMPASS_PARAMETERS,
     ),
     (FORMS,),
+)  # fmt: skip
+
+_LINEAR = (
+    "The perturbed-motion equations (1.2) are linear in the deviations from the moving "
+    "equilibrium: they hold for small angles, never beyond a quarter turn"
+)
+
+#: The initial deviations of ``simulate two-rotor`` (alpha, beta, gamma, delta of (1.2)).
+INITIAL_STATE = ParameterSpace(
+    tuple(
+        Parameter(name, "angle", "deg", default, doc, magnitude=True, upper=math.pi / 2,
+                  upper_open=True, reason=_LINEAR)
+        for name, default, doc in (
+            ("alpha0", math.radians(1.0), "initial azimuth deviation alpha"),
+            ("beta0", 0.0, "initial elevation beta of the North end"),
+            ("gamma0", 0.0, "initial rotation gamma about N-S"),
+            ("delta0", 0.0, "initial rotor deviation delta = eps - eps0"),
+        )
+    )
 )  # fmt: skip
 
 
