@@ -14,6 +14,7 @@ $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip
 	$(BIN)/python -m pip install -q -e '.[test]'
+	$(BIN)/gyrodyn compile  # the Numba kernels, once (cached on disk): first analyses answer at once
 	touch $(STAMP)
 
 reproduce: $(STAMP)
@@ -47,6 +48,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_chart.py
 	$(BIN)/python benchmarks/bench_memory.py
 	$(BIN)/python benchmarks/bench_validated.py
+	$(BIN)/python benchmarks/bench_adaptive.py
 
 clean:
 	rm -rf $(VENV) reproduction test-artifacts

@@ -41,7 +41,11 @@ DaskLocalOption = Annotated[
     int | None, typer.Option(help="Start a local dask cluster with N workers.")
 ]
 AdaptiveOption = Annotated[
-    bool, typer.Option(help="Boundary-first: refine only near boundaries (no resume).")
+    bool,
+    typer.Option(
+        help="Boundary-first: refine only near boundaries (no resume; may miss tongues thinner"
+        " than the coarse lattice: a quick look, not a verdict)."
+    ),
 ]
 LevelsOption = Annotated[int, typer.Option(help="Adaptive: coarse lattice every 2^LEVELS points.")]
 MaxPointsOption = Annotated[

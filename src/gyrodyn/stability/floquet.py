@@ -33,6 +33,7 @@ __all__ = [
     "MonodromyStatus",
     "Propagation",
     "monodromy",
+    "periodic_log_multipliers",
     "propagate",
 ]
 
@@ -93,6 +94,11 @@ class MonodromyStatus(enum.Enum):
     NONFINITE = "A(t) returned a non-finite entry at this point"
     MAX_STEPS = "step budget exhausted before the end of the interval"
     STEP_UNDERFLOW = "step size underflow: the tolerance cannot be met in double precision"
+    #: appended last: stored charts keep the codes of the members above
+    SPREAD_LOST = (
+        "the multipliers' spread exceeds double precision: the smallest exponents are lost "
+        "(Liouville's sum of log|rho| disagrees with the integral of tr A)"
+    )
 
     @property
     def code(self) -> int:
@@ -202,6 +208,11 @@ class MonodromyResult:
     log_scale : ndarray, shape batch_shape, optional
         ``M = matrix * exp(log_scale)``: nonzero only where M itself would overflow (the
         engine renormalizes X on the way); ``None`` means zero everywhere.
+    log_rho : ndarray, complex, shape (*batch_shape, n), optional
+        ``log rho`` by decreasing modulus from a periodic QR of segment matrices
+        (:func:`periodic_log_multipliers`), finite at the points where the multipliers spread
+        beyond double precision and eig(M) lost the small ones, ``nan`` elsewhere; ``None``
+        where no point needed it. :meth:`log_multipliers` returns these where finite.
     """
 
     matrix: NDArray
@@ -210,23 +221,19 @@ class MonodromyResult:
     liouville_residual: NDArray
     steps: int
     log_scale: NDArray | None = None
+    log_rho: NDArray | None = None
 
     def log_multipliers(self) -> NDArray:
         """``log rho`` of the eigenvalues of M, complex, shape (..., n), by decreasing modulus.
 
         Exact in log form where M overflows: ``log rho = log_scale + log eig(matrix)``.
         """
-        M = np.where(np.isfinite(self.matrix), self.matrix, np.nan)
-        finite = np.all(np.isfinite(M), axis=(-2, -1))
-        rho = np.full(M.shape[:-1], np.nan, dtype=complex)
-        if np.any(finite):
-            rho[finite] = np.linalg.eigvals(M[finite])
-        with np.errstate(divide="ignore", invalid="ignore"):
-            logs = np.log(np.abs(rho)) + 1j * np.angle(rho)
-        if self.log_scale is not None:
-            logs = logs + np.asarray(self.log_scale)[..., None]
-        order = np.argsort(-np.nan_to_num(logs.real, nan=-np.inf), axis=-1)
-        return np.take_along_axis(logs, order, axis=-1)
+        logs = _eig_logs(self.matrix, 0.0 if self.log_scale is None else self.log_scale)
+        if self.log_rho is not None:
+            # periodic QR of the segment matrices where eig(M) loses the small multipliers
+            done = np.all(np.isfinite(self.log_rho.real), axis=-1)
+            logs = np.where(done[..., None], self.log_rho, logs)
+        return logs
 
     @property
     def ok(self) -> NDArray:
@@ -311,6 +318,149 @@ _MONODROMY_QUANTITIES = (
 
 def _max_abs(x: NDArray) -> NDArray:
     return np.max(np.abs(x), axis=(-2, -1))
+
+
+#: Liouville's check in log form: ``|sum log|rho_i| - int_0^T tr A|`` may reach this many
+#: rtol (at least :data:`LIOUVILLE_FLOOR`) times ``max(sum |log|rho_i||, 1)``.
+LIOUVILLE_RTOL = 10.0
+LIOUVILLE_FLOOR = 1e-10
+
+
+def _liouville_tolerance(rtol: float) -> float:
+    return max(LIOUVILLE_RTOL * rtol, LIOUVILLE_FLOOR)
+
+
+def _eig_logs(M: NDArray, log_scale: NDArray | float = 0.0) -> NDArray:
+    """``log eig(M) + log_scale`` (complex, nan where M is not finite), by decreasing modulus."""
+    M = np.where(np.isfinite(M), M, np.nan)
+    finite = np.all(np.isfinite(M), axis=(-2, -1))
+    rho = np.full(M.shape[:-1], np.nan, dtype=complex)
+    if np.any(finite):
+        rho[finite] = np.linalg.eigvals(M[finite])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        logs = np.log(np.abs(rho)) + 1j * np.angle(rho)
+    logs = logs + np.asarray(log_scale, dtype=float)[..., None]
+    order = np.argsort(-np.nan_to_num(logs.real, nan=-np.inf), axis=-1)
+    return np.take_along_axis(logs, order, axis=-1)
+
+
+def liouville_mismatch(M: NDArray, log_scale: ArrayLike, trace_integral: ArrayLike) -> NDArray:
+    """``|log|det M| - int_0^T tr A|`` (``inf`` where det M <= 0 or M is not finite).
+
+    ``det M = exp(int tr A) > 0`` (Liouville), and ``log|det M| = sum log|rho_i|``: where the
+    computed multipliers spread beyond double precision the small ones are lost in roundoff
+    and this sum misses the integral by about the lost exponents.
+    """
+    n = M.shape[-1]
+    with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+        sign, logdet = np.linalg.slogdet(np.where(np.isfinite(M), M, 0.0))
+        miss = np.abs(logdet + n * np.asarray(log_scale, dtype=float) - trace_integral)
+    return np.where(sign > 0, miss, np.inf)
+
+
+def spread_lost(
+    M: NDArray, log_scale: ArrayLike, trace_integral: ArrayLike, rtol: float, status: NDArray
+) -> NDArray:
+    """Points with status OK whose multipliers fail Liouville's check in log form.
+
+    ``|sum log|rho_i| - int tr A| > tol max(sum |log|rho_i||, 1)`` with
+    ``tol = max(LIOUVILLE_RTOL rtol, LIOUVILLE_FLOOR)``. The eigenvalues are computed only
+    at the points that miss by more than ``tol`` in absolute terms (a cheap screen with
+    ``slogdet``), so that well-conditioned batches pay one ``slogdet`` per point.
+    """
+    tol = _liouville_tolerance(rtol)
+    shape = np.shape(status)
+    miss = np.broadcast_to(liouville_mismatch(M, log_scale, trace_integral), shape)
+    cand = (np.asarray(status) == MonodromyStatus.OK.code) & ~(miss <= tol)
+    lost = np.zeros(shape, dtype=bool)
+    if np.any(cand):
+        ls = np.broadcast_to(np.asarray(log_scale, dtype=float), shape)
+        logs = _eig_logs(np.broadcast_to(M, (*shape, *M.shape[-2:]))[cand], ls[cand])
+        with np.errstate(invalid="ignore"):
+            scale = np.maximum(np.sum(np.abs(logs.real), axis=-1), 1.0)
+        lost[cand] = ~(miss[cand] <= tol * np.nan_to_num(scale, nan=1.0, posinf=1.0))
+    return lost
+
+
+def periodic_log_multipliers(segments: NDArray, sweeps: int = 60) -> NDArray:
+    """``log rho`` of ``M = M_K ... M_1`` from its factors, however far the rho spread.
+
+    ``segments`` has shape ``(P, K, n, n)`` (``M_1`` first). Product QR (orthogonal iteration
+    on the periodic product): ``Q_j R_j = M_j Q_{j-1}``, swept over the period until the
+    basis repeats, ``Q_K = Q_0 W`` with W block diagonal; then
+    ``Q_0^T M Q_0 = W R_K ... R_1`` is block upper triangular. A 1x1 block gives
+    ``log|rho| = sum_j log|R_j[ii]|`` (its sign from the signs of the diagonals and W);
+    a block of equal moduli (a complex pair) the eigenvalues of ``W_b R_K,b ... R_1,b``,
+    formed with a running log scale. No product of the M_j is ever formed, so every
+    exponent is as accurate as the segment matrices (about rtol times their condition).
+    Returns complex logs of shape ``(P, n)`` by decreasing modulus (nan where not finite).
+    """
+    P, K, n = segments.shape[0], segments.shape[1], segments.shape[-1]
+    out = np.full((P, n), np.nan, dtype=complex)
+    good = np.all(np.isfinite(segments), axis=(1, 2, 3))
+    if not np.any(good):
+        return out
+    Ms = segments[good]
+    Q0 = np.broadcast_to(np.eye(n), (Ms.shape[0], n, n)).copy()
+    prev = None
+    for _ in range(sweeps):
+        Q = Q0
+        Rs = []
+        for j in range(K):
+            Q, R = np.linalg.qr(Ms[:, j] @ Q)
+            Rs.append(R)
+        diag = np.stack([np.diagonal(R, axis1=-2, axis2=-1) for R in Rs], axis=1)
+        with np.errstate(divide="ignore"):
+            logd = np.sum(np.log(np.abs(diag)), axis=1)  # (P, n)
+        W = np.swapaxes(Q0, -1, -2) @ Q
+        if prev is not None and np.all(np.abs(logd - prev) <= 1e-13 * np.maximum(np.abs(logd), 1)):
+            break
+        prev = logd
+        Q0 = Q
+    res = np.full((Ms.shape[0], n), np.nan, dtype=complex)
+    sign = np.prod(np.sign(diag), axis=1)
+    for p in range(Ms.shape[0]):
+        i = 0
+        while i < n:
+            # the block ends where W is negligible below it (to the left of the diagonal)
+            e = i + 1
+            while e < n and np.max(np.abs(W[p, e:, i:e])) > 1e-10:
+                e += 1
+            if e == i + 1:
+                res[p, i] = logd[p, i] + (1j * np.pi if sign[p, i] * W[p, i, i] < 0 else 0.0)
+            else:
+                B = np.eye(e - i)
+                ls = 0.0
+                for R in Rs:
+                    B = R[p, i:e, i:e] @ B
+                    big = np.max(np.abs(B))
+                    B = B / big
+                    ls += np.log(big)
+                rho = np.linalg.eigvals(W[p, i:e, i:e] @ B)
+                with np.errstate(divide="ignore"):
+                    res[p, i:e] = np.log(np.abs(rho)) + 1j * np.angle(rho) + ls
+            i = e
+    order = np.argsort(-np.nan_to_num(res.real, nan=-np.inf), axis=-1)
+    out[good] = np.take_along_axis(res, order, axis=-1)
+    return out
+
+
+#: Segments of the period for :func:`periodic_log_multipliers`: about one per this many
+#: units of the spread ``sum |log|rho||`` (the condition of each segment matrix then stays
+#: near e^4), at least 8, at most 4096.
+SEGMENT_SPREAD = 4.0
+
+
+def _segment_count(M: NDArray, log_scale: ArrayLike, trace_integral: ArrayLike) -> int:
+    """Segments for the points flagged by :func:`spread_lost` (shape (P, n, n))."""
+    logs = _eig_logs(M, log_scale).real
+    logs = np.where(np.isfinite(logs), logs, 0.0)  # a lost (zero) multiplier counts by miss
+    with np.errstate(invalid="ignore"):
+        miss = np.abs(np.nansum(logs, axis=-1) - trace_integral)
+        spread = np.nansum(np.abs(logs), axis=-1) + np.where(np.isfinite(miss), miss, 0.0)
+    spread = np.where(np.isfinite(spread), spread, 0.0)
+    need = float(np.max(spread, initial=0.0)) / SEGMENT_SPREAD
+    return int(min(4096, max(8, 2 ** math.ceil(math.log2(max(need, 1.0))))))
 
 
 def _tableau(method: str) -> Tableau:
@@ -494,4 +644,53 @@ def monodromy(
     M = prop.matrices[-1]
     with np.errstate(invalid="ignore", over="ignore"):
         liouville = np.abs(np.linalg.det(M) * np.exp(-prop.log_det[-1]) - 1.0)
-    return MonodromyResult(M, prop.status, prop.error_estimate, liouville, prop.steps)
+    status = prop.status
+    trace = prop.log_det[-1]
+    lost = spread_lost(M, 0.0, trace, rtol, status)
+    log_rho = None
+    if np.any(lost):
+        status = np.where(lost, MonodromyStatus.SPREAD_LOST.code, status).astype(status.dtype)
+        log_rho = np.full(M.shape[:-1], np.nan, dtype=complex)
+        logs, fixed = _segmented_rk(
+            A, period, lost, M[lost], trace[lost], rtol, atol, method, max_steps
+        )
+        log_rho[lost] = logs
+        status[lost] = np.where(fixed, MonodromyStatus.OK.code, status[lost])
+    return MonodromyResult(M, status, prop.error_estimate, liouville, prop.steps, None, log_rho)
+
+
+def segments_pass(logs: NDArray, trace_integral: NDArray, rtol: float) -> NDArray:
+    """Liouville's check in log form on multipliers from :func:`periodic_log_multipliers`."""
+    tol = _liouville_tolerance(rtol)
+    with np.errstate(invalid="ignore"):
+        miss = np.abs(np.sum(logs.real, axis=-1) - trace_integral)
+        scale = np.maximum(np.sum(np.abs(logs.real), axis=-1), 1.0)
+    return (miss <= tol * scale) & np.all(np.isfinite(logs.real), axis=-1)
+
+
+def _segmented_rk(A, period, mask, M, trace, rtol, atol, method, max_steps):
+    """Log multipliers of the points ``mask`` from K segment matrices, each integrated from
+    the identity by :func:`propagate` (the callable is evaluated on the full batch, at the
+    masked points' times), then :func:`periodic_log_multipliers`. Returns (logs, ok)."""
+    shape = mask.shape
+    T_all = np.broadcast_to(np.asarray(period, dtype=float), shape)
+    T = T_all[mask]
+    n = M.shape[-1]
+    K = _segment_count(M, 0.0, trace)
+    segs = np.empty((T.size, K, n, n))
+    ok = np.ones(T.size, dtype=bool)
+    for j in range(K):
+        t0 = T * (j / K)
+
+        def A_seg(t, t0=t0):
+            full = np.zeros(shape)
+            full[mask] = np.broadcast_to(t, t0.shape) + t0
+            a = np.asarray(A(full if shape else full[()]), dtype=float)
+            return np.broadcast_to(a, (*shape, n, n))[mask]
+
+        prop = propagate(A_seg, T / K, rtol=rtol, atol=atol, method=method,
+                         max_steps=max_steps, batch_shape=(T.size,))  # fmt: skip
+        segs[:, j] = prop.matrices[-1]
+        ok &= prop.status == MonodromyStatus.OK.code
+    logs = periodic_log_multipliers(segs)
+    return logs, ok & segments_pass(logs, trace, rtol)

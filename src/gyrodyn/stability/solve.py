@@ -521,6 +521,13 @@ def _solve_reciprocal(system: LinearPeriodicSystem, res: MonodromyResult) -> Flo
         A1, A2, mult, log_rho, verdict = _rescaled(
             res, scale, A1, A2, mult, log_rho, verdict, system.symplectic_form is not None
         )
+    if res.log_rho is not None and system.symplectic_form is None:
+        # periodic QR where eig(M) lost the small multipliers (with a symplectic form the
+        # reciprocal equation in A1, A2 keeps them exactly)
+        seg = np.all(np.isfinite(res.log_rho.real), axis=-1)
+        log_rho = np.where(seg[..., None], res.log_rho, log_rho)
+        with np.errstate(over="ignore", invalid="ignore"):
+            mult = np.where(seg[..., None], np.exp(log_rho), mult)
     period = np.broadcast_to(np.asarray(system.period_s, dtype=float), A1.shape)
     growth = np.maximum(log_rho[..., 0].real, 0.0) / period
     growth = np.where(verdict == ReciprocalVerdict.STABLE.code, 0.0, growth)
@@ -553,6 +560,11 @@ def _solve_general(system: LinearPeriodicSystem, res: MonodromyResult) -> Floque
     if np.any(big):  # M = matrix exp(log_scale) would overflow: rho = exp(log rho) may too
         with np.errstate(over="ignore", invalid="ignore"):
             mult = np.where(big[..., None], np.exp(log_rho), mult)
+    if res.log_rho is not None:  # periodic QR where eig(M) lost the small multipliers
+        seg = np.all(np.isfinite(res.log_rho.real), axis=-1)
+        log_rho = np.where(seg[..., None], res.log_rho, log_rho)
+        with np.errstate(over="ignore", invalid="ignore"):
+            mult = np.where(seg[..., None], np.exp(log_rho), mult)
     J = system.symplectic_form
     codes = _general_codes(res, mult, J)
     period = np.broadcast_to(np.asarray(system.period_s, dtype=float), shape)

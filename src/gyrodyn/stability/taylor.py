@@ -25,7 +25,14 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from gyrodyn.errors import InputError
-from gyrodyn.stability.floquet import MonodromyResult, MonodromyStatus
+from gyrodyn.stability.floquet import (
+    MonodromyResult,
+    MonodromyStatus,
+    _segment_count,
+    periodic_log_multipliers,
+    segments_pass,
+    spread_lost,
+)
 
 __all__ = ["TrigPolynomialSystem", "monodromy_trig"]
 
@@ -451,6 +458,55 @@ def _kernel(A0, nz0, ent, a, b, T, mode, r_half, r_quarter, tol, order, max_step
             log_scale[q] = ls
 
 
+@numba.njit(parallel=True, cache=True)
+def _segment_kernel(A0, nz0, ent, a, b, T, tol, order, max_steps, segs, status, ntup):  # pragma: no cover  # fmt: skip
+    """segs[q, j] <- Phi((j + 1) T / K, j T / K) of point q, each from the identity (times
+    exp(log_scale) of its own renormalization, folded back: a segment is short)."""
+    P, K, n = A0.shape[0], segs.shape[1], A0.shape[1]
+    E, H, p = a.shape[1], a.shape[2], order
+    for q in numba.prange(P):
+        X = np.empty((n, n))
+        Xc = np.empty((p + 1, n, n))
+        tmp = np.empty((n, n))
+        g = np.empty((max(E, 1), p + 1))
+        kp = np.empty((max(H, 1), p + 1))
+        trig = np.empty((max(H, 1), 2))
+        w = 2.0 * math.pi / T[q]
+        for k in range(H):
+            kw = (k + 1) * w
+            kp[k, 0] = 1.0
+            for j in range(1, p + 1):
+                kp[k, j] = kp[k, j - 1] * kw / j
+        status[q] = _OK
+        for j in range(K):
+            s, _e, _k, ls = _integrate(A0[q], nz0, ent, a[q], b[q], w, T[q] * j / K,
+                                      T[q] * (j + 1) / K, T[q], tol, p, max_steps, X, Xc, tmp,
+                                      g, kp, trig, _SIGN_P, _SIGN_Q, ntup)  # fmt: skip
+            f = math.exp(ls)
+            for i in range(n):
+                for c in range(n):
+                    segs[q, j, i, c] = X[i, c] * f
+            if s != _OK:
+                status[q] = s
+                break
+
+
+def _segmented_trig(system: TrigPolynomialSystem, idx, M, log_scale, trace, rtol, order, max_steps):
+    """Log multipliers of the points ``idx`` from K segment matrices (Taylor, each from the
+    identity) by :func:`~gyrodyn.stability.floquet.periodic_log_multipliers`; (logs, ok)."""
+    n = system.dimension
+    K = _segment_count(M, log_scale, trace)
+    sub = TrigPolynomialSystem(system.A0[idx], system.C[idx], system.S[idx],
+                               system.period_s[idx], (idx.size,), system.truncation[idx])  # fmt: skip
+    ent, a, b = _entries(sub)
+    segs = np.zeros((idx.size, K, n, n))
+    st = np.zeros(idx.size, dtype=np.int8)
+    _segment_kernel(sub.A0, _pattern(sub.A0), ent, a, b, sub.period_s, float(rtol), int(order),
+                    int(max_steps), segs, st, (0,) * n)  # fmt: skip
+    logs = periodic_log_multipliers(segs)
+    return logs, (st == _OK) & segments_pass(logs, trace, rtol)
+
+
 def _entries(system: TrigPolynomialSystem) -> tuple[NDArray, NDArray, NDArray]:
     """Entry form: the (i, l) that vary in time at some point, and their Fourier coefficients
     ``a, b`` of shape (P, E, K) (``A_il(t) = A0_il + sum_k a_k cos(k w t) + b_k sin(k w t)``)."""
@@ -554,6 +610,18 @@ def monodromy_trig(
         Mf = np.where(np.isfinite(M), M, 0.0)
         sign, logdet = np.linalg.slogdet(Mf)
         liouville = np.abs(sign * np.exp(logdet + n * log_scale - trace) - 1)
+    lost = spread_lost(M, log_scale, trace, rtol, status)
+    log_rho = None
+    if np.any(lost):
+        status[lost] = MonodromyStatus.SPREAD_LOST.code
+        idx = np.nonzero(lost)[0]
+        logs, fixed = _segmented_trig(
+            system, idx, M[idx], log_scale[idx], trace[idx], rtol, order, max_steps
+        )
+        log_rho = np.full((P, n), np.nan, dtype=complex)
+        log_rho[idx] = logs
+        status[idx[fixed]] = _OK
+        log_rho = log_rho.reshape(*system.batch_shape, n)
     shape = system.batch_shape
     return MonodromyResult(
         M.reshape(*shape, n, n),
@@ -562,4 +630,5 @@ def monodromy_trig(
         liouville.reshape(shape),
         int(steps.max(initial=0)),
         log_scale.reshape(shape),
+        log_rho,
     )

@@ -10,8 +10,10 @@ boundary, and otherwise its interior takes its corners' verdict. A cell is split
   cell of zero at a corner: a boundary (or a thin tongue) may cross the cell between corners.
 
 Each level's new points are one batched Floquet problem. The result marks which points were
-evaluated; elsewhere the verdict is inferred, and the stated error band is: a verdict may
-differ from the dense chart only inside finest-level cells adjacent to a boundary.
+evaluated; elsewhere the verdict is inferred. The error is not bounded: a tongue that lies
+wholly inside a coarse cell, with every corner on one side and no margin near zero at a corner,
+is filled with the corners' verdict (``benchmarks/bench_adaptive.py`` counts such misses
+against the dense chart; docs/guide/stability_charts.md gives the figures).
 """
 
 from __future__ import annotations
@@ -35,6 +37,13 @@ def run_adaptive(chart: Chart, *, levels: int = 4, band: float = 0.5):
         ``k 2^levels + 1`` points.
     band : float
         Refinement margin, as a fraction of a margin's variation over the cell.
+
+    Notes
+    -----
+    Every level is array operations over all its cells at once: the split test over the
+    cells' corner arrays, the fill of the unsplit cells' interiors by painting their blocks
+    on the grid, and the new points (the 3 x 3 points of each split cell not yet evaluated,
+    in row-major order) as one batched Floquet problem.
     """
     ny, nx = chart.shape
     step = 2**levels
@@ -48,68 +57,72 @@ def run_adaptive(chart: Chart, *, levels: int = 4, band: float = 0.5):
     flat = {
         k: np.full(ny * nx, np.nan if t == np.float64 else -2, dtype=t) for k, t in FIELDS.items()
     }
-    done = np.zeros((ny, nx), dtype=bool)
+    done = np.zeros(ny * nx, dtype=bool)
 
-    def evaluate(points: set[tuple[int, int]]) -> None:
-        todo = sorted(p for p in points if not done[p])
-        if not todo:
+    def evaluate(idx: np.ndarray) -> None:
+        """Evaluate the points of the sorted, distinct flat indices not yet evaluated."""
+        idx = idx[~done[idx]]
+        if idx.size == 0:
             return
-        iy, ix = np.array(todo).T
-        idx = iy * nx + ix
         res = evaluate_points(chart, idx)
         for k in FIELDS:
             flat[k][idx] = res[k]
-        done[iy, ix] = True
+        done[idx] = True
 
-    def value(name, y, x):
-        return flat[name][y * nx + x]
-
-    def needs_split(y0, x0, s) -> bool:
-        corners = [(y0, x0), (y0, x0 + s), (y0 + s, x0), (y0 + s, x0 + s)]
-        v = {int(value("verdict", *c)) for c in corners}
-        if len(v) > 1 or min(v) < 0 or undecided in v:
-            return True
-        A1 = np.array([value("A1", *c) for c in corners])
-        A2 = np.array([value("A2", *c) for c in corners])
-        for m in boundary_margins(A1, A2):
-            spread = np.ptp(m)
-            if np.min(np.abs(m)) <= band * spread:
-                return True
-        return False
-
-    cells = [(y, x) for y in range(0, ny - 1, step) for x in range(0, nx - 1, step)]
-    evaluate({(y, x) for y in range(0, ny, step) for x in range(0, nx, step)})
-    s = step
+    lattice_y, lattice_x = np.arange(0, ny, step), np.arange(0, nx, step)
+    evaluate((lattice_y[:, None] * nx + lattice_x[None, :]).ravel())
+    # the cells of a level: their top-left corners' flat indices
+    cells = (lattice_y[:-1, None] * nx + lattice_x[None, :-1]).ravel()
     filled = np.full((ny, nx), -2, dtype=np.int8)
-    while cells:
-        split = [c for c in cells if s > 1 and needs_split(*c, s)]
-        split_set = set(split)
-        for y0, x0 in cells:
-            if (y0, x0) not in split_set:
-                verdict = int(value("verdict", y0, x0))
-                filled[y0 : y0 + s + 1, x0 : x0 + s + 1] = np.where(
-                    done[y0 : y0 + s + 1, x0 : x0 + s + 1],
-                    filled[y0 : y0 + s + 1, x0 : x0 + s + 1],
-                    verdict,
-                )
-        if s == 1:
-            break
+    verdict = flat["verdict"]
+    s = step
+    while s > 1 and cells.size:
+        corners = np.stack([cells, cells + s, cells + s * nx, cells + s * nx + s])
+        v = verdict[corners]
+        split = (v != v[0]).any(axis=0) | (v < 0).any(axis=0) | (v == undecided).any(axis=0)
+        even = np.flatnonzero(~split)  # one verdict on every corner: the margins decide
+        if even.size:
+            A1, A2 = flat["A1"][corners[:, even]], flat["A2"][corners[:, even]]
+            near = np.zeros(even.size, dtype=bool)
+            for m in boundary_margins(A1, A2):
+                near |= np.min(np.abs(m), axis=0) <= band * np.ptp(m, axis=0)
+            split[even[near]] = True
+        keep = cells[~split]
+        _paint(filled, keep, verdict[keep], s)
         h = s // 2
-        new = set()
-        children = []
-        for y0, x0 in split:
-            for dy in (0, h):
-                for dx in (0, h):
-                    children.append((y0 + dy, x0 + dx))
-            for py in (y0, y0 + h, y0 + s):
-                for px in (x0, x0 + h, x0 + s):
-                    new.add((py, px))
-        evaluate(new)
-        cells, s = children, h
-    verdict = np.where(done, flat["verdict"].reshape(ny, nx), filled)
+        parents = cells[split]
+        offsets = (np.array([0, h, s])[:, None] * nx + np.array([0, h, s])[None, :]).ravel()
+        wanted = np.zeros(ny * nx, dtype=bool)
+        wanted[(parents[:, None] + offsets[None, :]).ravel()] = True
+        evaluate(np.flatnonzero(wanted))  # distinct, in row-major order
+        children = np.array([0, h, h * nx, h * nx + h])
+        cells, s = (parents[:, None] + children[None, :]).ravel(), h
+    # the cells of spacing 1 have every point evaluated: nothing is left to fill
+    done = done.reshape(ny, nx)
+    final = np.where(done, verdict.reshape(ny, nx), filled)
     ds = _dataset(chart, {k: flat[k].reshape(ny, nx) for k in FIELDS})
-    ds["verdict"] = (("y", "x"), verdict.astype(np.int8), ds["verdict"].attrs)
+    ds["verdict"] = (("y", "x"), final.astype(np.int8), ds["verdict"].attrs)
     ds["evaluated"] = (("y", "x"), done.astype(np.int8), {"long_name": "1: evaluated, 0: inferred"})
     ds.attrs["chart_mode"] = f"boundary-first, levels={levels}, band={band}"
     ds.attrs["evaluated_points"] = int(done.sum())
     return ds, int(done.sum())
+
+
+def _paint(filled: np.ndarray, cells: np.ndarray, verdicts: np.ndarray, s: int) -> None:
+    """Give the closed ``(s+1) x (s+1)`` blocks of the cells (top-left flat indices) their
+    verdicts (>= 0). Cells of one level that share an edge share its two corners, hence their
+    verdict, so the order among them does not matter; a finer level paints later."""
+    if cells.size == 0:
+        return
+    ny, nx = filled.shape
+    lattice = np.full(((ny - 1) // s, (nx - 1) // s), -1, dtype=np.int8)
+    iy, ix = np.divmod(cells, nx)
+    lattice[iy // s, ix // s] = verdicts
+    rows = np.repeat(lattice, s, axis=0)  # (ny - 1, (nx - 1) / s): rows y0..y0+s-1
+    for dst, src in (
+        (filled[:-1, :-1], np.repeat(rows, s, axis=1)),  # the half-open blocks
+        (filled[s::s, :-1], np.repeat(lattice, s, axis=1)),  # their bottom edges
+        (filled[:-1, s::s], rows),  # their right edges
+        (filled[s::s, s::s], lattice),  # their bottom-right corners
+    ):
+        np.copyto(dst, src, where=src >= 0)

@@ -403,6 +403,23 @@ def write_netcdf(ds, path: str | Path) -> None:
         tmp.unlink(missing_ok=True)  # a failed write leaves no half-written file behind
 
 
+def _boundary_fields(A1: np.ndarray, A2: np.ndarray) -> tuple[np.ndarray, ...]:
+    """The three margins (:func:`boundary_margins`) and :func:`boundary_distance` of flat A1,
+    A2, computed only at the points where they are numbers (the margins where neither is NaN,
+    the distance where both are finite; NaN elsewhere, as those functions give there): the
+    same numbers per point, at the cost of the points that have them (an adaptive chart
+    leaves most of its grid unevaluated)."""
+    number = ~(np.isnan(A1) | np.isnan(A2))
+    finite = number & np.isfinite(A1) & np.isfinite(A2)
+    if finite.all():
+        return (*boundary_margins(A1, A2), boundary_distance(A1, A2))
+    krein, plus, minus, distance = (np.full(np.shape(A1), np.nan) for _ in range(4))
+    krein[number], plus[number], minus[number] = boundary_margins(A1[number], A2[number])
+    if finite.any():
+        distance[finite] = boundary_distance(A1[finite], A2[finite])
+    return krein, plus, minus, distance
+
+
 def _dataset(chart: Chart, grid: dict[str, np.ndarray]):
     """The Dataset of a chart from its per-point arrays of shape (ny, nx)."""
     import xarray as xr
@@ -418,9 +435,10 @@ def _dataset(chart: Chart, grid: dict[str, np.ndarray]):
         )
         distance = A1.map_blocks(boundary_distance, A2, dtype=float)
         flat = grid  # (ny, nx) already; reshape below is then the identity
-    else:
-        krein, plus, minus = boundary_margins(flat["A1"], flat["A2"])
-        distance = boundary_distance(flat["A1"], flat["A2"])
+    elif chart.reciprocal:
+        krein, plus, minus, distance = _boundary_fields(flat["A1"], flat["A2"])
+    else:  # no (3.8): the margins are dropped below, so none is computed
+        krein = plus = minus = distance = None
     verdict_names = [v.name for v in chart.verdict_enum]
     verdict_long = (
         "Lyapunov verdict (3.8)" if chart.reciprocal
@@ -449,15 +467,16 @@ def _dataset(chart: Chart, grid: dict[str, np.ndarray]):
              "flag_meanings": " ".join(s.name for s in MonodromyStatus)},
         ),
         "error_estimate": (dims, flat["error_estimate"].reshape(ny, nx), {"long_name": "estimated relative error of M"}),
-        "margin_krein": (dims, krein.reshape(ny, nx), {"long_name": "A1^2 - 4(A2 - 2): Krein-collision boundary"}),
-        "margin_plus_one": (dims, plus.reshape(ny, nx), {"long_name": "A2 + 2 + 2 A1: rho = +1 boundary"}),
-        "margin_minus_one": (dims, minus.reshape(ny, nx), {"long_name": "A2 + 2 - 2 A1: rho = -1 boundary"}),
-        "boundary_distance": (dims, distance.reshape(ny, nx), {"long_name": "signed distance in (A1, A2) to the boundary of (3.8), > 0 inside"}),
     }  # fmt: skip
-    if not chart.reciprocal:  # Lyapunov's invariants and margins exist for (3.8) only
-        for name in ("A1", "A2", "margin_krein", "margin_plus_one", "margin_minus_one",
-                     "boundary_distance"):  # fmt: skip
-            del data_vars[name]
+    if chart.reciprocal:
+        data_vars.update({
+            "margin_krein": (dims, krein.reshape(ny, nx), {"long_name": "A1^2 - 4(A2 - 2): Krein-collision boundary"}),
+            "margin_plus_one": (dims, plus.reshape(ny, nx), {"long_name": "A2 + 2 + 2 A1: rho = +1 boundary"}),
+            "margin_minus_one": (dims, minus.reshape(ny, nx), {"long_name": "A2 + 2 - 2 A1: rho = -1 boundary"}),
+            "boundary_distance": (dims, distance.reshape(ny, nx), {"long_name": "signed distance in (A1, A2) to the boundary of (3.8), > 0 inside"}),
+        })  # fmt: skip
+    else:  # Lyapunov's invariants and margins exist for (3.8) only
+        del data_vars["A1"], data_vars["A2"]
     for _, _, var_attrs in data_vars.values():
         if "flag_values" not in var_attrs:  # CF: flag variables carry meanings, not units
             var_attrs.setdefault("units", "1")
