@@ -390,6 +390,11 @@ class ParameterSpace:
         """Check the given values (no defaults added): the one place of every range check."""
         return {name: self[name].check(v) for name, v in values.items()}
 
+    def display(self, values: Mapping[str, float]) -> dict[str, float]:
+        """SI values in their parameters' display units, by name (the JSON keys of a command's
+        inputs), without the last bits of unit conversion."""
+        return {name: _shown(self[name].to_display(v)) for name, v in values.items()}
+
     def describe(self) -> dict:
         return {
             "parameters": [p.describe() for p in self.parameters],

@@ -74,10 +74,8 @@ def certify_two_rotor_cmd(
     except GyrodynError as exc:
         fail(exc, option_names(TWO_ROTOR_SPACE))
     out = cert.to_dict()
-    out["box"] = {  # the box in the options' display units, beside box_si
-        k: [float(f"{float(TWO_ROTOR_SPACE[k].to_display(v)):.12g}") for v in ends]
-        for k, ends in cert.box.items()
-    }
+    lo_hi = [TWO_ROTOR_SPACE.display({k: v[i] for k, v in cert.box.items()}) for i in (0, 1)]
+    out["box"] = {k: [lo_hi[0][k], lo_hi[1][k]] for k in cert.box}  # display units
     if as_json:
         echo_json(out)
         return

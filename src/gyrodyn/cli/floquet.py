@@ -75,13 +75,8 @@ def floquet_two_rotor(
     # a warning on every run of the paper's own compass
     warn(w.message for w in caught if not issubclass(w.category, TuningWarning))
     out = result.to_dict()
-    out["parameters"] = _display(TWO_ROTOR_SPACE, p)
+    out["parameters"] = TWO_ROTOR_SPACE.display(p)
     _emit(out, as_json, floquet_table)
-
-
-def _display(space, p: dict[str, float]) -> dict[str, float]:
-    """Parameter values in their display units, by name (the JSON keys of the space)."""
-    return {name: float(f"{float(space[name].to_display(v)):.12g}") for name, v in p.items()}
 
 
 def floquet_summary(model, p: dict[str, float], choices: dict[str, str], *, rtol: float,
@@ -115,7 +110,7 @@ def floquet_summary(model, p: dict[str, float], choices: dict[str, str], *, rtol
         "model": model.name,
         "title": model.title,
         **choices,
-        "parameters": _display(model.space, {k: float(v[0]) for k, v in params.items()}),
+        "parameters": model.space.display({k: float(v[0]) for k, v in params.items()}),
         "parameters_si": {k: float(v[0]) for k, v in params.items()},
         "period_s": float(np.ravel(sol.system.period_s)[0]),
         "dimension": int(sol.system.dimension),

@@ -156,8 +156,7 @@ def simulate_gyroframe_cmd(
     tilt = float(np.degrees(np.max(np.abs(run.state[:, 1:3]))))  # beta, gamma
     azimuth = float(np.degrees(np.max(np.abs(run.state[:, 0]))))
     omega_over_nu = float(np.max(np.abs(run.omega_rad_s) / frame.nu_rad_s(run.v_m_s)))
-    inputs = {"voyage": label, **{k: float(f"{float(GYROFRAME_SPACE[k].to_display(v)):.12g}")
-                                 for k, v in p.items()}}  # fmt: skip
+    inputs = {"voyage": label, **GYROFRAME_SPACE.display(p)}
     summary = {
         "inputs": inputs,
         "status": run.status.name,

@@ -88,10 +88,7 @@ def simulate_two_rotor_cmd(
             raise InputError("--rtol", f"got {rtol!r}", "0 < rtol < 1e-3")
         compass_si = parse_values(TWO_ROTOR_SPACE, values)
         compass = TWO_ROTOR.compass(compass_si)
-        compass_inputs = {
-            k: float(f"{float(TWO_ROTOR_SPACE[k].to_display(v)):.12g}")
-            for k, v in compass_si.items()
-        }
+        compass_inputs = TWO_ROTOR_SPACE.display(compass_si)
         maneuver, total, label, names = voyage_from_options(
             scenario, latitude, speed, course, turn_rate, default_duration_s=2 * 3600.0
         )

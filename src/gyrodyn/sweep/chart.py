@@ -247,12 +247,9 @@ def evaluate_points(chart: Chart, flat_index: np.ndarray) -> dict[str, np.ndarra
         "status": sol.monodromy.status,
         "error_estimate": sol.monodromy.error_estimate,
     }
-    n = np.size(flat_index)
+    n = np.size(flat_index)  # the batch is flat; a field constant over it may be a scalar
     return {
-        k: np.broadcast_to(np.asarray(v, dtype=FIELDS[k]), np.shape(v)).reshape(-1)
-        if np.size(v) == n
-        else np.broadcast_to(np.asarray(v, dtype=FIELDS[k]), (n,)).copy()
-        for k, v in out.items()
+        k: np.array(np.broadcast_to(np.asarray(v, dtype=FIELDS[k]), (n,))) for k, v in out.items()
     }
 
 
