@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from gyrodyn.constants.earth import EARTH
 from gyrodyn.errors import InputError
 from gyrodyn.models.catalog import periodic_models
 from gyrodyn.models.gyroframe import Gyroframe, TrihedronMotion, simulate_gyroframe
@@ -137,14 +138,27 @@ def test_verdict_against_merkin_limit():
     T_crit = 2 * np.pi / float(turn_rate_limits(frame, lat, 40 * KN).port_rad_s)
     assert 6 * 60 < T_crit < 9 * 60  # 7.8 min at 40 kn
     speeds = np.array([0.0, 10.0, 40.0, 40.0, 40.0]) * KN
-    periods = np.array([600.0, 900.0, 60.0, 0.5 * T_crit, 44.445 * 60])
+    speeds = speeds[:4]
+    periods = np.array([600.0, 900.0, 60.0, 0.5 * T_crit])
     sol = solve_floquet(GYROFRAME.system(point(speed=speeds, **{"circulation-period": periods})))
     v = sol.general_verdict
     stable = FloquetVerdict.NEUTRAL_SIMPLE.code
     assert list(v[:2]) == [stable, stable]  # straight course, slow turn: Merkin's stable region
     assert list(v[2:4]) == [stable, stable]  # max|omega| > nu, yet stable (averaging)
-    assert v[4] == FloquetVerdict.UNSTABLE.code  # omega < nu throughout, parametric resonance
-    assert 1e-5 < np.max(np.abs(sol.multipliers[4])) - 1 < 1e-3
+    # omega < nu throughout, yet unstable at the principal parametric resonance of the Schuler
+    # mode seen from the turning trihedron, 2 pi / T = 2 (nu - u sin(phi)), predicted here from
+    # theory (nu at the Earth's own surface speed) and found by a scan of T around it
+    nu = float(frame.nu_rad_s(EARTH.equatorial_speed_m_s * math.cos(lat)))
+    T0 = math.pi / (nu - EARTH.rate_rad_s * math.sin(lat))
+    scan = T0 * (1 + np.linspace(-1e-3, 1e-3, 81))
+    res = solve_floquet(
+        GYROFRAME.system(point(speed=np.full(scan.size, 40 * KN), **{"circulation-period": scan}))
+    )
+    unstable = res.general_verdict == FloquetVerdict.UNSTABLE.code
+    assert unstable.any() and not unstable[0] and not unstable[-1]
+    assert np.all(np.abs(scan[unstable] / T0 - 1) < 5e-4)  # the tongue sits at the resonance
+    growth = np.max(np.abs(res.multipliers[unstable]), axis=-1) - 1
+    assert np.all((1e-6 < growth) & (growth < 1e-3))  # slow: only parametric terms pump it
     # the quasi-static reading says the fast circle breaks omega < nu on part of the circle
     c = GYROFRAME.circulation(point(speed=40 * KN, **{"circulation-period": 60.0}))
     t = np.linspace(0, 60.0, 721)
