@@ -4,7 +4,7 @@ Layers, lowest first (a module may import its own layer and the layers below it)
 
     constants, errors, units, parameters, plotting -> symbolic, stability, bounds -> scenarios
     -> models
-    -> analysis -> sweep -> reproduce -> report -> cli
+    -> analysis -> sweep, boundaries -> reproduce -> report -> cli
 
 ``plotting`` draws from data (xarray datasets, arrays, duck-typed results) and imports nothing
 of gyrodyn, so a result's ``.plot()`` hook imports downwards. Imports inside functions may
@@ -34,7 +34,7 @@ LAYERS = (
     ("scenarios",),
     ("models",),
     ("analysis", "standards"),
-    ("sweep",),
+    ("sweep", "boundaries"),
     ("reproduce",),
     ("report",),
     ("cli",),
@@ -244,6 +244,7 @@ TWO_ROTOR_ORDER = (
     "equations",
     "high_latitude",
     "coefficients",
+    "balls",
     "space",
     "simulation",
 )
@@ -259,13 +260,14 @@ def test_two_rotor_submodules_import_downwards_only():
 
 
 #: The generic core: it knows parameter spaces and linear periodic systems, no instrument.
-GENERIC = ("gyrodyn.sweep", "gyrodyn.stability", "gyrodyn.bounds")
+GENERIC = ("gyrodyn.sweep", "gyrodyn.boundaries", "gyrodyn.stability", "gyrodyn.bounds")
 INSTRUMENTS = ("gyrodyn.models", "gyrodyn.analysis", "gyrodyn.scenarios")
 
 
 def test_the_generic_core_imports_no_instrument():
-    """sweep, stability and bounds import no model, analysis or scenario, not even inside a
-    function: any periodic model plugs in through gyrodyn.stability.model.PeriodicModel."""
+    """sweep, boundaries, stability and bounds import no model, analysis or scenario, not even
+    inside a function: any periodic model plugs in through gyrodyn.stability.model.PeriodicModel.
+    """
     found = [i for i in _all_imports() if i.module.startswith(GENERIC)]
     assert {i.module for i in found} >= {"gyrodyn.sweep.chart", "gyrodyn.stability.solve"}
     bad = [f"{i.module}:{i.line} -> {i.target}" for i in found

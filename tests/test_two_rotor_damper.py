@@ -9,10 +9,11 @@ import pytest
 from scipy.optimize import brentq
 
 from gyrodyn.constants.earth import EARTH, KNOT_M_S
-from gyrodyn.errors import InputError, TuningWarning
+from gyrodyn.errors import InputError, NumericalError, TuningWarning
 from gyrodyn.models.heading import HeadingModel, HeadingRun
 from gyrodyn.models.two_rotor_gyrocompass import (
     TwoRotorGyrocompass,
+    heading_model,
     simulate_two_rotor,
     two_rotor_system,
 )
@@ -30,7 +31,7 @@ from gyrodyn.models.two_rotor_gyrocompass.heading_model import (
     TwoRotorHeadingModel,
 )
 from gyrodyn.scenarios.kinematics import speed_deviation_rad
-from gyrodyn.scenarios.ship import Leg, Maneuver
+from gyrodyn.scenarios.ship import Leg, Maneuver, Oscillation, leg_corners
 from gyrodyn.stability.solve import solve_floquet
 from gyrodyn.stability.verdict import FloquetVerdict
 
@@ -357,3 +358,71 @@ def test_bad_input():
         )
     with pytest.raises(InputError, match="damping factor"):
         OilDamper.for_damping_factor(0.5)
+
+
+# --- under rolling: the batched fixed-step integration -------------------------------------
+
+
+def _rolling_voyage():
+    """20 kn on 030 deg, a turn to port and straight again (two corners), rolling and
+    pitching as in the settling clauses of the built-in standards."""
+    legs = [Leg.straight(120.0), Leg.turn(-30 * DEG, 60.0), Leg.straight(220.0)]
+    base = Maneuver.sequence(PHI45, KN20, 30 * DEG, legs)
+    return base.with_oscillations(
+        rolling=Oscillation(5 * DEG, 15.0), pitching=Oscillation(5 * DEG, 6.0, 0.4),
+        lever_arm_m=2.27,
+    )  # fmt: skip
+
+
+def test_rolling_run_is_the_adaptive_dop853_to_its_tolerance(monkeypatch):
+    model = TwoRotorHeadingModel.default()
+    motion = _rolling_voyage()
+    kwargs = {"duration_s": 400.0, "initial_error_rad": 5 * DEG, "sample_s": 10.0}
+    batched = model.simulate_heading(motion, **kwargs)
+    # no oscillation seen: the adaptive solve_ivp (still capped at 1/8 of 6 s)
+    monkeypatch.setattr(heading_model, "shortest_oscillation_s", lambda maneuver: math.inf)
+    adaptive = model.simulate_heading(motion, **kwargs)
+    for name in ("azimuth_deviation", "tilt", "oil_level"):
+        # the forced swings of tilt and oil are ~1e-2 and ~1e-3 rad, the azimuth 5 deg
+        np.testing.assert_allclose(batched.extra[name][1], adaptive.extra[name][1],
+                                   rtol=0, atol=1e-11)  # fmt: skip
+    np.testing.assert_array_equal(batched.extra["speed_deviation"][1],
+                                  adaptive.extra["speed_deviation"][1])  # fmt: skip
+
+
+def _affine_run(max_step, rtol=1e-10, atol=1e-12, duration_s=400.0, n_out=41):
+    motion = _rolling_voyage()
+    coef = damped_two_rotor_coefficients(PAPER, DAMPER, motion, "full", track_latitude=True)
+    x0 = np.array([0.1, 1e-3, 0.0, 0.0, 2e-3])
+    t_out = np.linspace(0.0, duration_s, n_out)
+    corners = leg_corners(motion, duration_s)
+    return heading_model._integrate_affine(
+        coef.matrix, coef.forcing, x0, t_out, corners, max_step, rtol=rtol, atol=atol,
+        what="test compass",
+    )  # fmt: skip
+
+
+def test_failed_error_tests_halve_the_steps():
+    capped = _affine_run(0.75)
+    # steps of 10 s fail the error test under a 6 s pitch: halved until they pass
+    coarse = _affine_run(10.0)
+    np.testing.assert_allclose(coarse, capped, rtol=0, atol=1e-10)
+    # one output interval of 533 steps, split into pieces of at most 256 (and at the corners)
+    np.testing.assert_allclose(_affine_run(0.75, n_out=2)[-1], capped[-1], rtol=0, atol=1e-10)
+    with pytest.raises(NumericalError, match="did not meet rtol"):
+        _affine_run(1.0, rtol=1e-300, atol=1e-300, duration_s=4.0)
+
+
+def test_coefficients_on_arrays_of_times_are_those_of_each_time():
+    motion = _rolling_voyage()
+    coef = damped_two_rotor_coefficients(PAPER, DAMPER, motion, "full", track_latitude=True)
+    t = np.array([0.0, 3.3, 120.0, 150.7, 399.9])
+    one_by_one = np.stack([coef.matrix(float(s)) for s in t])
+    np.testing.assert_array_equal(coef.matrix(t), one_by_one)
+    np.testing.assert_array_equal(coef.forcing(t), np.stack([coef.forcing(float(s)) for s in t]))
+    # the last batch is remembered by value: an array changed in place is evaluated anew
+    t += 1.0
+    np.testing.assert_array_equal(coef.matrix(t), np.stack([coef.matrix(float(s)) for s in t]))
+    *kinematics, latitude = motion.kinematics_and_latitude(t)
+    np.testing.assert_array_equal(np.stack(kinematics), np.stack(motion.kinematics(t)))
+    np.testing.assert_array_equal(latitude, motion.latitude_rad(t))

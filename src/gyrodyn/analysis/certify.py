@@ -11,7 +11,9 @@ p(t), so the characteristic equation is reciprocal and (3.8) decides.
 
 The equations are not transcribed here: A(t) is the formulas of
 :mod:`~gyrodyn.models.two_rotor_gyrocompass.formulas` (the entries of (2.3)/(4.5), sin^2(eps0),
-p^2, Omega) that the NumPy model evaluates too, called with balls and :data:`BALL_MATH`.
+p^2, Omega) that the NumPy model evaluates too, called with balls and :data:`BALL_MATH`
+(the ball entries of (4.5), :func:`simplified_entries`, live with the model in
+:mod:`~gyrodyn.models.two_rotor_gyrocompass.balls`).
 
 Circulations to port: course ``c(t) = c0 - w t`` with ``w = 2 pi / T``, so
 ``v_N = v cos(c0 - w t)``, ``v_E = v sin(c0 - w t)`` and ``a_N = v w sin(c0 - w t)``.
@@ -38,7 +40,6 @@ from gyrodyn.bounds.validated.decimals import decimal_interval
 from gyrodyn.bounds.validated.linear import (
     BallAnalyticSystem,
     BallTrigSystem,
-    TrigEntries,
     enclose_monodromy,
     enclose_monodromy_sensitivity,
     max_width,
@@ -46,16 +47,14 @@ from gyrodyn.bounds.validated.linear import (
 from gyrodyn.constants.earth import EARTH, Earth
 from gyrodyn.errors import InputError
 from gyrodyn.models.two_rotor_gyrocompass import PAPER_POINT
+from gyrodyn.models.two_rotor_gyrocompass.balls import BALL_MATH, simplified_entries
+from gyrodyn.models.two_rotor_gyrocompass.balls import coupling_rows as _coupling
+from gyrodyn.models.two_rotor_gyrocompass.balls import earth_balls as _earth_balls
+from gyrodyn.models.two_rotor_gyrocompass.balls import tuned_rows as _tuned
 from gyrodyn.models.two_rotor_gyrocompass.formulas import (
-    MathNamespace,
-    as_rows,
     high_latitude_mu,
     high_latitude_rate_amplitude,
-    high_latitude_sin2_eps0,
-    omega_coupling_entries,
     p_squared,
-    simplified_darboux_rate,
-    tuned_entries,
     tuned_kinematics,
 )
 from gyrodyn.models.two_rotor_gyrocompass.space import TWO_ROTOR, TWO_ROTOR_SPACE
@@ -70,58 +69,6 @@ __all__ = [
 
 #: Box parameters (SI) and their defaults: Koshlyakov 1959, sect. 4.
 PARAMETERS = dict(PAPER_POINT)
-
-
-def _earth_balls(earth: Earth) -> tuple[arb, arb, arb]:
-    return arb(earth.rate_rad_s), arb(earth.radius_m), arb(earth.gravity_m_s2)
-
-
-#: The functions the formulas of :mod:`~gyrodyn.models.two_rotor_gyrocompass.formulas` call,
-#: on python-flint balls (``arb``) and Taylor series (``arb_series``): every operation is
-#: done in ball arithmetic, so a formula's value at every point of its balls lies in the
-#: result.
-BALL_MATH = MathNamespace(
-    sin=lambda x: x.sin(),
-    cos=lambda x: x.cos(),
-    tan=lambda x: x.tan(),
-    sqrt=lambda x: x.sqrt(),
-    hypot=lambda x, y: (x * x + y * y).sqrt(),
-    sq_hypot_ratio=lambda x, y, d: (x * x + y * y) / d**2,
-    pi=arb.pi,
-    name="flint balls",
-)
-
-
-def _tuned(phi, u, nu2, p2, Omega) -> list[list]:
-    """A of (2.3)/(4.5) (:func:`.formulas.tuned_entries`), entries of the type of Omega."""
-    return as_rows(tuned_entries(phi, u, nu2, p2, Omega, BALL_MATH), 0 * Omega)
-
-
-def _coupling(phi) -> list[list]:
-    """G = dA/dOmega of (2.3)/(4.5) (:func:`.formulas.omega_coupling_entries`)."""
-    return as_rows(omega_coupling_entries(phi, BALL_MATH), 0 * phi)
-
-
-def simplified_entries(p: Mapping[str, object], earth: Earth = EARTH) -> TrigEntries:
-    """(4.5) on a circulation to port as :class:`TrigEntries` (balls or series parameters).
-
-    ``A(t) = A0 + G Omega(t)``, ``Omega(t) = a_N(t) / (R u cos phi)`` (4.3) with
-    ``a_N = v w sin(c0 - w t) = v w sin(c0) cos(w t) - v w cos(c0) sin(w t)``;
-    ``G = dA/dOmega``; ``p^2 = Pl s / (2B sin phi)^2`` by (4.4).
-    """
-    u, R, g = _earth_balls(earth)
-    phi, v, T, c0 = p["latitude"], p["speed"], p["circulation-period"], p["initial-course"]
-    w = 2 * arb.pi() / T
-    nu2 = g / R
-    p2 = p_squared(p["Pl"], p["s"], p["2B"], high_latitude_sin2_eps0(phi, BALL_MATH))
-    A0 = _tuned(phi, u, nu2, p2, 0 * phi)
-    G = _coupling(phi)
-    # Omega(t) is linear in a_N(t): its cos(w t) and sin(w t) coefficients are (4.3) of a_N's
-    Omega_cos = simplified_darboux_rate(phi, v * w * c0.sin(), u, R, BALL_MATH)
-    Omega_sin = simplified_darboux_rate(phi, -v * w * c0.cos(), u, R, BALL_MATH)
-    C = [[x * Omega_cos for x in row] for row in G]
-    S = [[x * Omega_sin for x in row] for row in G]
-    return TrigEntries(A0, [C], [S], w)
 
 
 def high_latitude_ball_system(

@@ -31,6 +31,10 @@ ChunkOption = Annotated[int, typer.Option(help="Points per chunk (bounds the mem
 OutOption = Annotated[Path, typer.Option(help="NetCDF file for the chart.")]
 PngOption = Annotated[Path | None, typer.Option(help="PNG picture of the chart.")]
 SvgOption = Annotated[Path | None, typer.Option(help="SVG picture of the chart.")]
+BoundariesOption = Annotated[
+    Path | None,
+    typer.Option(help="Draw the curves of this file (from `gyrodyn boundaries`) over the PNG/SVG."),
+]
 WorkdirOption = Annotated[
     Path | None, typer.Option(help="Chunk directory (default OUT.parts); reruns resume.")
 ]
@@ -71,7 +75,7 @@ def run_chart_cli(
     model, values: dict[str, str], labels: dict[str, str], choices: dict[str, str], *,
     x: str, y: str, rtol: float, chunk: int, out: Path, png: Path | None, svg: Path | None,
     workdir: Path | None, scheduler: str | None, dask_local: int | None, adaptive: bool,
-    levels: int, max_points: int, as_json: bool,
+    levels: int, max_points: int, as_json: bool, boundaries: Path | None = None,
 ) -> None:  # fmt: skip
     """Everything ``chart MODEL`` does, for any model: parse, compute (resumable), write."""
     import numpy as np
@@ -94,6 +98,7 @@ def run_chart_cli(
                       max_points=max_points)  # fmt: skip
         for path, option in ((out, "--out"), (png, "--png"), (svg, "--svg")):
             check_writable(path, option=option)
+        curves = _read_boundaries(boundaries, ax.name, ay.name, png or svg)
         check_writable(workdir, directory=True, option="--workdir")
         make_output_dir(out.parent)  # the one directory check_writable allowed
         work = workdir or out.with_name(out.name + ".parts")
@@ -149,7 +154,12 @@ def run_chart_cli(
         from gyrodyn.plotting.chart import plot_stability_chart
 
         overlays = model.overlays(ax, ay, chart.fixed, **chart.choices)
-        fig, _ = plot_stability_chart(ds, mark=chart.reference_mark(), overlays=overlays)
+        fig, axes = plot_stability_chart(ds, mark=chart.reference_mark(), overlays=overlays)
+        if curves is not None:
+            from gyrodyn.plotting.boundaries import draw_boundaries
+
+            handles = axes.get_legend().legend_handles + draw_boundaries(axes, curves)
+            axes.legend(handles=handles, loc="upper right", fontsize="small", framealpha=0.9)
         for path in (png, svg):
             if path is not None:
                 fig.savefig(path, dpi=120)
@@ -169,6 +179,33 @@ def run_chart_cli(
             f"{chart.n_points} points; " + ", ".join(f"{k}: {v}" for k, v in counts.items())
         )
         Console(soft_wrap=True).print("wrote " + ", ".join(files))
+
+
+def _read_boundaries(path: Path | None, x_name: str, y_name: str, picture) -> object:
+    """The curves of ``--boundaries``, checked against the chart's axes (None if not given)."""
+    if path is None:
+        return None
+    if not picture:
+        raise InputError("--boundaries", "given without --png or --svg", "a picture to draw on")
+    if not path.is_file():
+        raise InputError("--boundaries", f"no file {path}", "a NetCDF file of gyrodyn boundaries")
+    import xarray as xr
+
+    try:
+        ds = xr.load_dataset(path, engine="netcdf4")
+    except (OSError, ValueError) as exc:
+        raise InputError("--boundaries", f"cannot read {path}: {exc}",
+                         "a NetCDF file of gyrodyn boundaries") from exc  # fmt: skip
+    if "curve_index" not in ds or "x_name" not in ds.attrs:
+        raise InputError("--boundaries", f"{path} holds no traced boundaries",
+                         "a NetCDF file of gyrodyn boundaries")  # fmt: skip
+    if (ds.attrs["x_name"], ds.attrs["y_name"]) != (x_name, y_name):
+        raise InputError(
+            "--boundaries",
+            f"its plane is {ds.attrs['x_name']} x {ds.attrs['y_name']}",
+            f"the chart's plane, {x_name} x {y_name}",
+        )
+    return ds
 
 
 def _supersede_default_parts(work: Path, key: str) -> None:
@@ -204,13 +241,15 @@ def register_model_chart(model, app: typer.Typer = chart_app) -> None:
         workdir: WorkdirOption = None, scheduler: SchedulerOption = None,
         dask_local: DaskLocalOption = None, adaptive: AdaptiveOption = False,
         levels: LevelsOption = 4, max_points: MaxPointsOption = 10_000_000,
-        as_json: JsonOption = False, *, values: dict, choices: dict,
+        as_json: JsonOption = False, boundaries: BoundariesOption = None, *, values: dict,
+        choices: dict,
     ) -> None:  # fmt: skip
         labels = option_names(model.space)
         run_chart_cli(
             model, values, labels, choices, x=x, y=y, rtol=rtol, chunk=chunk, out=out,
             png=png, svg=svg, workdir=workdir, scheduler=scheduler, dask_local=dask_local,
             adaptive=adaptive, levels=levels, max_points=max_points, as_json=as_json,
+            boundaries=boundaries,
         )  # fmt: skip
 
     command.__doc__ = chart_help(model)
@@ -235,7 +274,7 @@ def chart_system(
     workdir: WorkdirOption = None, scheduler: SchedulerOption = None,
     dask_local: DaskLocalOption = None, adaptive: AdaptiveOption = False,
     levels: LevelsOption = 4, max_points: MaxPointsOption = 10_000_000,
-    as_json: JsonOption = False,
+    as_json: JsonOption = False, boundaries: BoundariesOption = None,
 ) -> None:  # fmt: skip
     """The stability chart of a user-defined linear periodic system x' = A(t; p) x (a TOML
     file, see examples/systems/) over a plane of two of its parameters."""
@@ -256,6 +295,7 @@ def chart_system(
         model, values, labels, {}, x=x, y=y, rtol=rtol, chunk=chunk, out=out, png=png,
         svg=svg, workdir=workdir, scheduler=scheduler, dask_local=dask_local,
         adaptive=adaptive, levels=levels, max_points=max_points, as_json=as_json,
+        boundaries=boundaries,
     )  # fmt: skip
 
 

@@ -17,6 +17,7 @@ from rich.console import Console
 from rich.markup import escape
 
 import gyrodyn.cli.two_rotor  # noqa: F401 (registers the command)
+from gyrodyn.cli.boundaries import boundaries_app
 from gyrodyn.cli.certify import certify_app
 from gyrodyn.cli.chart import chart_app
 from gyrodyn.cli.common import (
@@ -42,6 +43,7 @@ app.add_typer(derive_app, name="derive")
 app.add_typer(simulate_app, name="simulate")
 app.add_typer(drift_app, name="drift")
 app.add_typer(chart_app, name="chart")
+app.add_typer(boundaries_app, name="boundaries")
 app.add_typer(certify_app, name="certify")
 app.add_typer(errors_app, name="errors")
 app.add_typer(type_test_app, name="type-test")

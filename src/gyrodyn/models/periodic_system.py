@@ -55,6 +55,16 @@ fast path takes exact Fourier coefficients (:func:`~gyrodyn.stability.solve.floq
 otherwise ``harmonics`` is ``None`` and ``method="auto"`` probes, then falls back to
 Runge-Kutta. (``cos 2t`` with the period pi is the first harmonic: harmonics are counted in
 ``2 pi t / T``.)
+
+Ball arithmetic
+---------------
+When A(t) is a trigonometric polynomial, :meth:`PeriodicSystemModel.ball_entries` gives its
+Fourier coefficients in python-flint ball arithmetic (for validated monodromies and their
+parameter derivatives): the coefficients are found once, exactly, by SymPy
+(:func:`fourier_coefficients`: the discrete Fourier transform of 2K + 1 samples, exact for a
+polynomial of degree K) and evaluated on balls or Taylor series of the parameters by a walk of
+their trees (:func:`ball_function`): integers exactly, rationals, pi and E as enclosures,
+never through a float.
 """
 
 from __future__ import annotations
@@ -68,6 +78,7 @@ import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import sympy as sp
@@ -79,10 +90,15 @@ from gyrodyn.stability.floquet import LinearPeriodicSystem
 from gyrodyn.stability.model import PeriodicModel
 from gyrodyn.units import kind_of_unit, parse_quantity, registry
 
+if TYPE_CHECKING:
+    from gyrodyn.bounds.validated.linear import TrigEntries
+
 __all__ = [
     "FUNCTIONS",
     "PeriodicSystemModel",
     "SystemFileError",
+    "ball_function",
+    "fourier_coefficients",
     "load_system",
     "parse_expression",
     "trig_harmonics",
@@ -358,6 +374,186 @@ def _entry_harmonics(e, max_harmonics: int) -> int | None:
     return top
 
 
+# ------------------------------------------------------------------------ ball arithmetic
+def fourier_coefficients(entry, period, harmonics: int) -> tuple[object, list, list]:
+    """Exact Fourier coefficients of a trigonometric polynomial in ``tau = 2 pi t / T``.
+
+    ``entry = c0 + sum_{k=1}^{K} (a_k cos(k tau) + b_k sin(k tau))``; with the N = 2K + 1
+    samples ``f_j`` at ``t_j = j T / N`` (``tau_j = 2 pi j / N``) the discrete orthogonality of
+    cos and sin (``k + m <= 2K < N``: no aliasing) gives, exactly,
+
+        c0 = (1/N) sum_j f_j,   a_k = (2/N) sum_j f_j cos(k tau_j),
+        b_k = (2/N) sum_j f_j sin(k tau_j).
+
+    Parameters
+    ----------
+    entry : sympy.Expr
+        In :data:`TIME` and the parameters, a trigonometric polynomial of degree at most
+        ``harmonics`` in ``2 pi t / T`` (as :func:`trig_harmonics` detects).
+    period : sympy.Expr
+        T (s), in the parameters.
+    harmonics : int
+        K >= 0.
+
+    Returns
+    -------
+    c0 : sympy.Expr
+    a, b : list of sympy.Expr
+        ``a_k``, ``b_k`` for k = 1..K (expanded; zeros are exact ``0``).
+    """
+    K = int(harmonics)
+    if not entry.has(TIME):
+        return entry, [sp.Integer(0)] * K, [sp.Integer(0)] * K
+    N = 2 * K + 1
+    samples = [entry.subs(TIME, period * sp.Rational(j, N)) for j in range(N)]
+    c0 = sp.expand(sp.Add(*samples) / N)
+    a, b = [], []
+    for k in range(1, K + 1):
+        angles = [2 * sp.pi * sp.Rational(j * k, N) for j in range(N)]
+        cos_sum = sp.Add(*[f * sp.cos(x) for f, x in zip(samples, angles, strict=True)])
+        sin_sum = sp.Add(*[f * sp.sin(x) for f, x in zip(samples, angles, strict=True)])
+        a.append(sp.expand(sp.Rational(2, N) * cos_sum))
+        b.append(sp.expand(sp.Rational(2, N) * sin_sum))
+    return c0, a, b
+
+
+def _abs_ball(x):
+    from flint import arb
+
+    if isinstance(x, arb):
+        return abs(x)
+    c = x.coeffs()
+    value = c[0] if c else arb(0)
+    if value > 0:
+        return x
+    if value < 0:
+        return -x
+    raise InputError(
+        "system.matrix", "abs() of a parameter expression whose ball contains 0: not "
+        "differentiable there", "expressions differentiable at the parameter point",
+    )  # fmt: skip
+
+
+def _sinh_ball(x):
+    if hasattr(x, "sinh"):
+        return x.sinh()
+    e = x.exp()
+    return (e - 1 / e) / 2
+
+
+def _cosh_ball(x):
+    if hasattr(x, "cosh"):
+        return x.cosh()
+    e = x.exp()
+    return (e + 1 / e) / 2
+
+
+def _tanh_ball(x):
+    if hasattr(x, "tanh"):
+        return x.tanh()
+    e = (2 * x).exp()
+    return (e - 1) / (e + 1)
+
+
+#: The functions of :data:`FUNCTIONS` on python-flint balls and Taylor series (sqrt is a power).
+_BALL_FUNCTIONS = {
+    sp.sin: lambda x: x.sin(), sp.cos: lambda x: x.cos(), sp.tan: lambda x: x.tan(),
+    sp.exp: lambda x: x.exp(), sp.log: lambda x: x.log(), sp.sinh: _sinh_ball,
+    sp.cosh: _cosh_ball, sp.tanh: _tanh_ball, sp.Abs: _abs_ball,
+}  # fmt: skip
+
+
+def ball_function(expr, symbols):
+    """``expr`` as a function of balls: ``f(values)`` with one ``arb`` or ``arb_series`` per
+    symbol, every operation in ball arithmetic (python-flint).
+
+    Integers are exact, rationals ``p / q`` the ball of the quotient, ``pi`` and ``E`` their
+    enclosures at the working precision: no constant passes through a float, so the result
+    encloses the expression's value at every point of the balls.
+
+    Parameters
+    ----------
+    expr : sympy.Expr
+        Numbers, the symbols, ``+ * **``, pi, E and the functions of :data:`FUNCTIONS`.
+    symbols : sequence of sympy.Symbol
+        The order of the values.
+
+    Returns
+    -------
+    callable
+        ``f(values) -> arb or arb_series``.
+
+    Raises
+    ------
+    InputError
+        For a node outside that set (SymPy's infinities, a symbol not listed).
+    """
+    index = {s: i for i, s in enumerate(symbols)}
+    return _compile(expr, index)
+
+
+def _compile(e, index):
+    from flint import arb
+
+    if e.is_Symbol:
+        if e not in index:
+            raise InputError("system", f"the symbol {e} has no value", "the parameters")
+        i = index[e]
+        return lambda v: v[i]
+    if e.is_Integer:
+        n = int(e)
+        return lambda v: arb(n)
+    if e.is_Rational:
+        p, q = int(e.p), int(e.q)
+        return lambda v: arb(p) / q
+    if e.is_Float:  # SymPy's binary floats are exact rationals
+        r = sp.Rational(e)
+        p, q = int(r.p), int(r.q)
+        return lambda v: arb(p) / q
+    if e is sp.pi:
+        return lambda v: arb.pi()
+    if e is sp.E:
+        return lambda v: arb.const_e()
+    if e.is_Add or e.is_Mul:
+        parts = [_compile(a, index) for a in e.args]
+        add = e.is_Add
+
+        def combine(v):
+            out = parts[0](v)
+            for f in parts[1:]:
+                out = out + f(v) if add else out * f(v)
+            return out
+
+        return combine
+    if e.is_Pow:
+        base, exponent = e.args
+        fb = _compile(base, index)
+        if exponent.is_Integer:
+            n = int(exponent)
+            return lambda v: fb(v) ** n
+        if exponent == sp.Rational(1, 2):
+            return lambda v: fb(v).sqrt()
+        fe = _compile(exponent, index)
+        return lambda v: fb(v) ** fe(v)
+    if isinstance(e, sp.Function) and type(e) in _BALL_FUNCTIONS and len(e.args) == 1:
+        fn, fa = _BALL_FUNCTIONS[type(e)], _compile(e.args[0], index)
+        return lambda v: fn(fa(v))
+    raise InputError(
+        "system.matrix", f"{e} cannot be evaluated in ball arithmetic",
+        "finite expressions of the allowed functions",
+    )  # fmt: skip
+
+
+@dataclass(frozen=True)
+class _BallFourier:
+    """The Fourier coefficients of A(t) and the period as functions of balls."""
+
+    constant: list  # n*n functions, row-major
+    cos: list  # K lists of n*n functions
+    sin: list
+    period: object
+
+
 # --------------------------------------------------------------------------------- model
 @dataclass(frozen=True)
 class _Compiled:
@@ -409,6 +605,7 @@ class PeriodicSystemModel(PeriodicModel):
             period = sp.lambdify(list(symbols.values()), period_expr, modules="numpy",
                                  dummify=True)  # fmt: skip
         self._compiled = _Compiled(entries, period)
+        self._balls: _BallFourier | None = None  # built on the first ball_entries call
 
     # -------------------------------------------------------------------------- readers
     @classmethod
@@ -487,6 +684,69 @@ class PeriodicSystemModel(PeriodicModel):
             harmonics=self.harmonics, reciprocal=self.reciprocal,
         )  # fmt: skip
 
+    def ball_entries(self, params: Mapping[str, object], **choices: str) -> TrigEntries:
+        """A(t) of one point as a trigonometric polynomial in ball arithmetic (contract
+        item 8 of :class:`~gyrodyn.stability.model.PeriodicModel`).
+
+        ``A(t) = A0 + sum_k (C_k cos(k w t) + S_k sin(k w t))`` with ``w = 2 pi / T``: the
+        exact Fourier coefficients of :func:`fourier_coefficients` (found once) evaluated by
+        :func:`ball_function`; T may depend on the parameters.
+
+        Parameters
+        ----------
+        params : mapping name -> arb or arb_series (floats are taken as exact balls)
+            Every parameter, SI.
+
+        Returns
+        -------
+        TrigEntries
+
+        Raises
+        ------
+        InputError
+            If A(t) is not a trigonometric polynomial in t (``harmonics`` is ``None``), or for
+            a choice (a system file has none).
+        """
+        if choices:
+            raise InputError(next(iter(choices)), "not an option of this model", "none")
+        if self.harmonics is None:
+            raise InputError(
+                "system.matrix",
+                "certified boundary points and verdicts need A(t) as a trigonometric "
+                "polynomial in t; this system's A(t) is none (no finite sum of harmonics of "
+                f"2 pi t / T, up to {MAX_HARMONICS}, was detected)",
+                "entries that are sums of c_k cos(2 pi k t / T) and s_k sin(2 pi k t / T) "
+                "with coefficients free of t",
+                "Leave out --certify",
+            )
+        from flint import arb
+
+        from gyrodyn.bounds.validated.linear import TrigEntries
+
+        if self._balls is None:
+            self._balls = self._ball_fourier()
+        f, n = self._balls, self.dimension
+        values = [_as_ball(params[name]) for name in self.space.names]
+
+        def rows(fs):
+            return [[fs[i * n + j](values) for j in range(n)] for i in range(n)]
+
+        omega = 2 * arb.pi() / f.period(values)
+        return TrigEntries(rows(f.constant), [rows(c) for c in f.cos],
+                           [rows(c) for c in f.sin], omega)  # fmt: skip
+
+    def _ball_fourier(self) -> _BallFourier:
+        symbols = [self.symbols[name] for name in self.space.names]
+        K = self.harmonics
+        const, cos, sin = [], [[] for _ in range(K)], [[] for _ in range(K)]
+        for e in self.matrix_expr:  # row-major
+            c0, a, b = fourier_coefficients(e, self.period_expr, K)
+            const.append(ball_function(c0, symbols))
+            for k in range(K):
+                cos[k].append(ball_function(a[k], symbols))
+                sin[k].append(ball_function(b[k], symbols))
+        return _BallFourier(const, cos, sin, ball_function(self.period_expr, symbols))
+
     def describe(self) -> dict:
         """JSON: the base description plus the expressions, the state and the harmonics."""
         return {
@@ -500,6 +760,18 @@ class PeriodicSystemModel(PeriodicModel):
             if self.symplectic_form is None
             else self.symplectic_form.tolist(),
         }
+
+
+def _as_ball(x):
+    """A ball or series as given; a number (or a one-point array) as its exact ball."""
+    from flint import arb, arb_series
+
+    if isinstance(x, arb | arb_series):
+        return x
+    flat = np.ravel(np.asarray(x, dtype=float))
+    if flat.size != 1:
+        raise InputError("params", f"an array of {flat.size} values", "one parameter point")
+    return arb(float(flat[0]))
 
 
 def load_system(path: str | Path) -> PeriodicSystemModel:

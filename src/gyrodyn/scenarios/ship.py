@@ -140,6 +140,14 @@ class Maneuver(ABC):
         v_n, v_e, a_n, a_e, _ = self._state(t)
         return v_n, v_e, a_n, a_e
 
+    def kinematics_and_latitude(
+        self, t: ArrayLike
+    ) -> tuple[NDArray, NDArray, NDArray, NDArray, NDArray]:
+        """:meth:`kinematics` and :meth:`latitude_rad` at ``t`` from one evaluation of the
+        state: ``(v_north, v_east, dv_north/dt, dv_east/dt, latitude)``."""
+        v_n, v_e, a_n, a_e, north = self._state(t)
+        return v_n, v_e, a_n, a_e, self.latitude0_rad + north / self.earth.radius_m
+
     def velocity(self, t: ArrayLike) -> tuple[NDArray, NDArray]:
         """``(v_north, v_east)`` at time ``t`` (m/s)."""
         v_n, v_e, *_ = self._state(t)

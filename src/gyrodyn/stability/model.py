@@ -22,6 +22,14 @@ Contract of :class:`PeriodicModel`:
    when every fixed parameter is at it.
 7. ``overlays(x, y, fixed, **choices)`` may return curves to draw on a chart, as
    ``(label, xs, ys)`` in the axes' display units (e.g. a limit from the paper).
+8. ``ball_entries(params, **choices)`` returns A(t) of one parameter point as a
+   trigonometric polynomial in ball arithmetic,
+   :class:`~gyrodyn.bounds.validated.linear.TrigEntries` (``A0``, ``C_k``, ``S_k`` and
+   ``w = 2 pi / T``): ``params`` maps every parameter name to a python-flint ``arb`` or a
+   first-order ``arb_series`` (SI), and every operation is done in ball arithmetic, so that
+   the entries enclose A's coefficients at every point of the balls. Validated monodromies
+   and their parameter derivatives are built on it (certified boundary points, certified
+   verdicts); a model without it raises :class:`~gyrodyn.errors.InputError` (the default).
 """
 
 from __future__ import annotations
@@ -35,6 +43,7 @@ from gyrodyn.parameters import ParameterSpace
 if TYPE_CHECKING:  # the contract only names them: importing a model's space stays light
     from numpy.typing import NDArray
 
+    from gyrodyn.bounds.validated.linear import TrigEntries
     from gyrodyn.stability.floquet import LinearPeriodicSystem
 
 __all__ = ["PeriodicModel"]
@@ -61,6 +70,34 @@ class PeriodicModel:
     def overlays(self, x, y, fixed: Mapping[str, float], **choices: str) -> list:
         """Curves to draw on a chart of axes ``x``, ``y`` (none by default)."""
         return []
+
+    def ball_entries(self, params: Mapping[str, object], **choices: str) -> TrigEntries:
+        """A(t) of one point as a trigonometric polynomial in ball arithmetic (contract item 8).
+
+        Parameters
+        ----------
+        params : mapping name -> arb or arb_series
+            Every parameter of :attr:`space`, SI.
+        **choices : str
+            The model's discrete choices.
+
+        Returns
+        -------
+        TrigEntries
+
+        Raises
+        ------
+        InputError
+            Always, by default: this model has no such A(t).
+        """
+        raise InputError(
+            self.name or type(self).__name__,
+            "certified boundary points and verdicts need A(t) as a trigonometric polynomial "
+            "in ball arithmetic; this model has none",
+            "a model with ball entries (two-rotor --form simplified, or a system file whose "
+            "A(t) is a trigonometric polynomial in t)",
+            "Leave out --certify",
+        )
 
     def choices(self, given: Mapping[str, str] | None = None) -> dict[str, str]:
         """The discrete choices, defaults filled in and each checked."""

@@ -388,6 +388,9 @@ def ready() -> bool:
     0.1 s); should that interface change, the answer is True and the kernels are simply
     compiled at their first call.
     """
+    global _READY
+    if _READY:  # loaded once, loaded for the process's life
+        return True
     for kernel, args in _example_args():
         sig = tuple(numba.typeof(x) for x in args)
         if sig in kernel.overloads:
@@ -398,7 +401,11 @@ def ready() -> bool:
         except Exception:  # a private interface: assume ready
             return True
         kernel.compile(sig)  # found: load it now (the call would)
+    _READY = True
     return True
+
+
+_READY = False
 
 
 def compile_all() -> None:

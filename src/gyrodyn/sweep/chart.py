@@ -125,7 +125,7 @@ class Chart:
         xs, ys = self.x.values, self.y.values
         ex = np.concatenate([xs, xs, np.full(ys.size, xs[0]), np.full(ys.size, xs[-1])])
         ey = np.concatenate([np.full(xs.size, ys[0]), np.full(xs.size, ys[-1]), ys, ys])
-        return self._points(ex, ey)
+        return self.parameters(ex, ey)
 
     # ------------------------------------------------------------------------------------
     @property
@@ -189,9 +189,11 @@ class Chart:
         """SI parameter values at arbitrary flat indices (row-major over (y, x))."""
         idx = np.asarray(flat_index, dtype=np.int64)
         iy, ix = np.divmod(idx, self.shape[1])
-        return self._points(self.x.values[ix], self.y.values[iy])
+        return self.parameters(self.x.values[ix], self.y.values[iy])
 
-    def _points(self, xs: np.ndarray, ys: np.ndarray) -> dict[str, np.ndarray]:
+    def parameters(self, xs: np.ndarray, ys: np.ndarray) -> dict[str, np.ndarray]:
+        """Every parameter of the model (SI arrays) at the points ``(xs, ys)`` of the plane,
+        the others at their fixed values."""
         out = {}
         for p in self.model.space:
             if p.name == self.x.name:

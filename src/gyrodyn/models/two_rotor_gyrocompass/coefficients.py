@@ -322,20 +322,25 @@ def _full(
     d_ratio = d[..., :, None] / d[..., None, :]
 
     last = [(None, None)]  # (t, kin(t)) of the last scalar time
+    last_array = [(None, None)]  # (a copy of t, kin(t)) of the last array of times
 
     def kin(t):  # V (1.1), sin^2(eps0), Omega (1.3): one state evaluation per call
         # an integrator asks A(t), V(t) and Omega(t) at the same t: evaluate it once
-        key = float(t) if np.ndim(t) == 0 else None
-        hit = last[0]
-        if key is not None and hit[0] == key:
-            return hit[1]
-        lat = motion.latitude_rad(t) if track_latitude else phi0
-        v_n, v_e, a_n, a_e = motion.kinematics(t)
+        if np.ndim(t) == 0:
+            key = float(t)
+            if last[0][0] == key:
+                return last[0][1]
+        else:  # a batch of times (a batched integration): compared by value, not identity
+            key = np.array(t, dtype=float)
+            seen = last_array[0][0]
+            if seen is not None and seen.shape == key.shape and np.array_equal(seen, key):
+                return last_array[0][1]
+        v_n, v_e, a_n, a_e, lat_t = motion.kinematics_and_latitude(t)
+        lat = lat_t if track_latitude else phi0
         V = absolute_speed(lat, v_n, v_e, u, R, NUMPY_MATH)
         sin2 = sin2_eps0(compass.cos_eps0(V))
         out = V, sin2, darboux_rate(lat, v_n, v_e, a_n, a_e, u, R, NUMPY_MATH)
-        if key is not None:
-            last[0] = (key, out)
+        (last if np.ndim(t) == 0 else last_array)[0] = (key, out)
         return out
 
     def A(t):

@@ -376,8 +376,9 @@ def _damped(
     def V_rate(t):
         if form == "simplified":  # (4.5) holds V at R u cos(phi0)
             return np.zeros(np.broadcast_shapes(np.shape(t), phi0.shape))
-        lat = motion.latitude_rad(t) if moves else phi0
-        return absolute_speed_rate(lat, *motion.kinematics(t), u, R, NUMPY_MATH, moves)
+        v_n, v_e, a_n, a_e, lat_t = motion.kinematics_and_latitude(t)
+        lat = lat_t if moves else phi0
+        return absolute_speed_rate(lat, v_n, v_e, a_n, a_e, u, R, NUMPY_MATH, moves)
 
     def A(t):
         A4 = base.matrix(t)

@@ -12,6 +12,7 @@ from collections.abc import Mapping
 from typing import TYPE_CHECKING
 
 from gyrodyn.constants.earth import EARTH
+from gyrodyn.errors import InputError
 from gyrodyn.models.two_rotor_gyrocompass.compass import (
     COMPASS_PARAMETERS,
     PAPER_POINT,
@@ -25,6 +26,7 @@ from gyrodyn.stability.model import PeriodicModel
 if TYPE_CHECKING:  # the equations load when a system is built: the CLI's options stay light
     from numpy.typing import NDArray
 
+    from gyrodyn.bounds.validated.linear import TrigEntries
     from gyrodyn.scenarios.ship import Maneuver
     from gyrodyn.stability.floquet import LinearPeriodicSystem
 
@@ -107,6 +109,36 @@ class TwoRotorModel(PeriodicModel):
         from gyrodyn.models.two_rotor_gyrocompass.coefficients import two_rotor_system
 
         return two_rotor_system(self.compass(params), self.maneuver(params), form)
+
+    def ball_entries(
+        self, params: Mapping[str, object], *, form: str = "simplified"
+    ) -> TrigEntries:
+        """(4.5) of one point in ball arithmetic (contract item 8; Koshlyakov 1959).
+
+        Only the simplified form is a trigonometric polynomial in t; (2.3) and (1.2) have
+        Omega(t) and sin^2(eps0(t)) as quotients of trigonometric functions.
+
+        Parameters
+        ----------
+        params : mapping name -> arb or arb_series
+            Every parameter (SI: rad, m/s, s, N m, N m s).
+        form : {"simplified"}
+
+        Returns
+        -------
+        TrigEntries
+            :func:`~gyrodyn.models.two_rotor_gyrocompass.balls.simplified_entries`.
+        """
+        if form != "simplified":
+            raise InputError(
+                "--form",
+                f"form {form!r}: its A(t) is no trigonometric polynomial in t, and certified "
+                "results need one",
+                "--form simplified (Koshlyakov's (4.5))",
+            )
+        from gyrodyn.models.two_rotor_gyrocompass.balls import simplified_entries
+
+        return simplified_entries(params, EARTH)
 
 
 #: The model instance that ``gyrodyn chart two-rotor`` and ``floquet two-rotor`` use.
