@@ -446,7 +446,7 @@ def _sample(chart: Chart, xs: np.ndarray, ys: np.ndarray):
     ok = np.empty(xs.size, dtype=bool)
     for a in range(0, xs.size, chart.chunk_size):
         b = min(a + chart.chunk_size, xs.size)
-        p = chart._points(xs[a:b], ys[a:b])
+        p = chart.parameters(xs[a:b], ys[a:b])
         with warnings.catch_warnings():
             # tuning and mu warnings are per chart, reported once by the caller
             warnings.simplefilter("ignore", GyrodynWarning)
