@@ -48,6 +48,7 @@ from gyrodyn.models.two_rotor_gyrocompass.damper import (
 )
 from gyrodyn.models.two_rotor_gyrocompass.simulation import (
     TwoRotorStatus,
+    check_along,
     check_scaled_latitude,
     simulate_two_rotor,
 )
@@ -346,24 +347,8 @@ class TwoRotorHeadingModel:
 
     def _check_grid(self, coef, maneuver: Maneuver, t_out: NDArray) -> None:
         """What :func:`simulate_two_rotor` checks on the grid: the pole, the rotors' angle."""
-        if self.track_latitude:
-            lat = np.asarray(maneuver.latitude_rad(t_out), dtype=float)
-            if np.any(np.abs(lat) >= math.pi / 2):
-                k = int(np.argmax(np.abs(lat) >= math.pi / 2))
-                raise InputError(
-                    "voyage", f"the ship reaches the pole at t = {t_out[k]:.6g} s",
-                    "|latitude| < 90 deg throughout", "Shorten the run, or leave track_latitude off",
-                )  # fmt: skip
-        sin2 = np.broadcast_to(np.asarray(coef.sin2_eps0(t_out), dtype=float), t_out.shape)
-        if np.any(~np.isfinite(sin2) | (sin2 <= 0)):
-            k = int(np.argmax(~np.isfinite(sin2) | (sin2 <= 0)))
-            raise InputError(
-                "ship speed",
-                f"at t = {t_out[k]:.6g} s cos(eps0) = Pl V/(2Bg) of (1.1) reaches 1: the rotors "
-                "cannot settle, the compass has no equilibrium",
-                "an absolute speed V below the compass's limit throughout",
-                "Reduce the ship speed, or increase 2B / decrease Pl",
-            )
+        lat = maneuver.latitude_rad(t_out) if self.track_latitude else None
+        check_along(coef, t_out, None if lat is None else np.asarray(lat, dtype=float))
 
     def _undamped(self, maneuver, t_out, initial_error_rad, rtol):
         if initial_error_rad == 0.0:  # the equilibrium is a motion of (1.2): it stays put

@@ -217,6 +217,30 @@ def check_scaled_latitude(maneuver: Maneuver) -> float:
     return phi0
 
 
+def check_along(coef, t_out: NDArray, latitude_rad: NDArray | None = None) -> None:
+    """What a simulation checks on its output grid, as :class:`InputError`: the rotors'
+    equilibrium angle of (1.1) exists (``sin^2 eps0 > 0``) and, where the latitude is tracked
+    (``latitude_rad`` given), the ship stays off the pole."""
+    if latitude_rad is not None and np.any(np.abs(latitude_rad) >= math.pi / 2):
+        k = int(np.argmax(np.abs(latitude_rad) >= math.pi / 2))
+        raise InputError(
+            "voyage",
+            f"the ship reaches the pole at t = {t_out[k]:.6g} s",
+            "|latitude| < 90 deg throughout",
+            "Shorten the run, or leave track_latitude off",
+        )
+    sin2 = np.broadcast_to(np.asarray(coef.sin2_eps0(t_out), dtype=float), np.shape(t_out))
+    if np.any(~np.isfinite(sin2) | (sin2 <= 0)):
+        k = int(np.argmax(~np.isfinite(sin2) | (sin2 <= 0)))
+        raise InputError(
+            "ship speed",
+            f"at t = {t_out[k]:.6g} s cos(eps0) = Pl V/(2Bg) of (1.1) reaches 1: the rotors "
+            "cannot settle, the compass has no equilibrium",
+            "an absolute speed V below the compass's limit throughout",
+            "Reduce the ship speed, or increase 2B / decrease Pl",
+        )
+
+
 def simulate_two_rotor(
     compass: TwoRotorGyrocompass,
     maneuver: Maneuver,
@@ -332,24 +356,7 @@ def simulate_two_rotor(
 
     t_out = np.linspace(0.0, duration_s, int(n_output))
     lat_out = np.asarray(maneuver.latitude_rad(t_out), dtype=float)
-    if track_latitude and form == "full" and np.any(np.abs(lat_out) >= math.pi / 2):
-        k = int(np.argmax(np.abs(lat_out) >= math.pi / 2))
-        raise InputError(
-            "voyage",
-            f"the ship reaches the pole at t = {t_out[k]:.6g} s",
-            "|latitude| < 90 deg throughout",
-            "Shorten the run, or leave track_latitude off",
-        )
-    sin2_out = np.asarray(coef.sin2_eps0(t_out), dtype=float)
-    if np.any(~np.isfinite(sin2_out) | (sin2_out <= 0)):
-        k = int(np.argmax(~np.isfinite(sin2_out) | (sin2_out <= 0)))
-        raise InputError(
-            "ship speed",
-            f"at t = {t_out[k]:.6g} s cos(eps0) = Pl V/(2Bg) of (1.1) reaches 1: the rotors "
-            "cannot settle, the compass has no equilibrium",
-            "an absolute speed V below the compass's limit throughout",
-            "Reduce the ship speed, or increase 2B / decrease Pl",
-        )
+    check_along(coef, t_out, lat_out if track_latitude and form == "full" else None)
 
     x0 = angles0 * coef.state_scaling(0.0)
     if atol is None:
