@@ -22,12 +22,11 @@ import numpy as np
 
 from gyrodyn.boundaries.problem import BoundaryProblem
 from gyrodyn.boundaries.trace import trace_boundaries
+from gyrodyn.constants.earth import KNOT_M_S as KN
 from gyrodyn.errors import GyrodynWarning
 from gyrodyn.models.two_rotor_gyrocompass.space import TWO_ROTOR
 from gyrodyn.sweep import Axis, Chart
 from gyrodyn.sweep.chart import evaluate_chunk
-
-KN = 1852.0 / 3600.0
 
 
 def main() -> None:

@@ -20,33 +20,11 @@ from gyrodyn.boundaries.problem import BoundaryProblem
 from gyrodyn.boundaries.seeds import ScanLine, scan
 from gyrodyn.boundaries.trace import trace_boundaries
 from gyrodyn.cli.main import app
+from gyrodyn.constants.earth import KNOT_M_S as KN
 from gyrodyn.errors import GyrodynWarning, InputError
 from gyrodyn.models.periodic_system import load_system
+from test_boundaries_certified import MATHIEU
 from test_periodic_system import mathieu_characteristic_values
-
-MATHIEU = """
-[system]
-name = "mathieu"
-title = "Mathieu equation"
-period = "pi"
-state = ["x", "v"]
-matrix = [["0", "1"], ["-(a - 2*q*cos(2*t))", "0"]]
-symplectic_form = [["0", "1"], ["-1", "0"]]
-
-[parameters.a]
-unit = ""
-default = 1.0
-range = [-20, 40]
-doc = "characteristic number"
-
-[parameters.q]
-unit = ""
-default = 0.5
-range = [0, 40]
-doc = "excitation parameter"
-"""
-
-KN = 1852.0 / 3600.0
 
 
 @pytest.fixture(scope="module")
@@ -233,18 +211,43 @@ def test_two_rotor_every_tongue_of_the_dense_chart_is_traced(two_rotor):
     assert n_unstable > 100
 
 
+def _frequencies_at_rest() -> tuple[float, float]:
+    """The compass's natural frequencies (rad/s) with the ship at rest at 80 deg: the
+    eigenvalues +- i w of its constant A, straight from NumPy (not the resonance module)."""
+    from gyrodyn.models.two_rotor_gyrocompass.space import TWO_ROTOR
+
+    p = {q.name: np.array([q.default]) for q in TWO_ROTOR.space}
+    p["latitude"], p["speed"] = np.array([np.radians(80.0)]), np.array([0.0])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GyrodynWarning)
+        A = TWO_ROTOR.system(p).matrix(0.0)[0]
+    w = np.sort(np.linalg.eigvals(A).imag)
+    return float(w[w > 0][0]), float(w[w > 0][1])
+
+
 def test_two_rotor_thin_tongues_of_30_to_57_min_are_found(two_rotor):
-    """The thin tongues at 44-45 min (2 w2 = 4 W) and 53.7-54 min (w1 + w2 = 3 W), each less
-    than 0.2 min wide at 40 kn, and the resonances of zero width between 30 and 57 min."""
+    """The thin tongues 2 w2 = 4 W and w1 + w2 = 3 W (W = 2 pi / T), each less than 0.2 min
+    wide at 40 kn, start where the frequencies at rest predict; the other resonances between
+    30 and 57 min are found as touches (no measurable tongue) at their predicted periods."""
+    w1, w2 = _frequencies_at_rest()
+
+    def period_min(freq, k):  # k W = freq
+        return 2 * np.pi * k / freq / 60.0
+
     d = two_rotor.to_dict()
     labels = {tg["label"]: tg for tg in d["tongues"]}
-    for label, period in (("2 w2 = 4 W", 45.4), ("w1 + w2 = 3 W", 53.67)):
+    for label, period in (("2 w2 = 4 W", period_min(2 * w2, 4)),
+                          ("w1 + w2 = 3 W", period_min(w1 + w2, 3))):  # fmt: skip
         tg = labels[label]
-        assert tg["tip"]["circulation-period"] == pytest.approx(period, abs=0.02)
+        assert tg["tip"]["speed"] == 0.0
+        assert tg["tip"]["circulation-period"] == pytest.approx(period, abs=1e-6)
         at40 = [w for w in tg["widths"] if w["at"].get("speed", 0) > 39.9]
         assert at40 and 0 < at40[0]["width"] < 0.2
-    thin = [t for t in d["touches"] if 30 <= t["circulation-period"] <= 57 and t["speed"] > 1]
-    assert len(thin) >= 4
+    at_rest = [t["circulation-period"] for t in d["touches"] if t["speed"] == 0.0]
+    for freq, k in ((2 * w2, 3), (2 * w2, 5), (w1 + w2, 2), (w2 - w1, 1), (2 * w1, 1)):
+        T = period_min(freq, k)
+        assert 30 <= T <= 57
+        assert min(abs(np.asarray(at_rest) - T)) < 1e-4, (freq, k, T)
     # the stability-boundary flags: every point of these curves separates stable/unstable
     for tg in d["tongues"]:
         for c in tg["curves"]:

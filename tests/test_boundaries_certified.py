@@ -28,13 +28,12 @@ from gyrodyn.boundaries.certified import (
 from gyrodyn.boundaries.functions import BoundaryKind, Structure, boundary_formulas
 from gyrodyn.boundaries.problem import BoundaryProblem
 from gyrodyn.bounds.validated import Verdict, enclose_monodromy_sensitivity
+from gyrodyn.constants.earth import KNOT_M_S as KN
 from gyrodyn.errors import InputError
 from gyrodyn.models.gyroframe_circulation import GYROFRAME
 from gyrodyn.models.periodic_system import PeriodicSystemModel, load_system
 from gyrodyn.models.two_rotor_gyrocompass.space import TWO_ROTOR
 from test_periodic_system import mathieu_characteristic_values
-
-KN = 1852.0 / 3600.0
 
 MATHIEU = """
 [system]

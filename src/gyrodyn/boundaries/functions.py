@@ -35,7 +35,11 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from gyrodyn.stability.lyapunov import lyapunov_region, reciprocal_invariants
+from gyrodyn.stability.lyapunov import (
+    invariants_of_entries,
+    lyapunov_region,
+    reciprocal_invariants,
+)
 
 __all__ = [
     "BoundaryKind",
@@ -140,17 +144,6 @@ def _det(entry: Callable[[int, int], object], rows: Sequence[int], cols: Sequenc
     return total
 
 
-def reciprocal_invariants_generic(entry: Callable[[int, int], object]):
-    """Lyapunov's ``A1 = -tr M`` and ``A2`` = sum of the principal 2x2 minors (3.9)-(3.10)."""
-    A1 = -(entry(0, 0) + entry(1, 1) + entry(2, 2) + entry(3, 3))
-    A2 = None
-    for i in range(4):
-        for j in range(i + 1, 4):
-            m = entry(i, i) * entry(j, j) - entry(i, j) * entry(j, i)
-            A2 = m if A2 is None else A2 + m
-    return A1, A2
-
-
 def boundary_formulas(structure: Structure, entry: Callable[[int, int], object], one) -> list:
     """The boundary functions of :attr:`Structure.kinds` from the entries of M, over any ring.
 
@@ -166,7 +159,7 @@ def boundary_formulas(structure: Structure, entry: Callable[[int, int], object],
     K = BoundaryKind
     out = []
     if structure.reciprocal and n == 4:
-        A1, A2 = reciprocal_invariants_generic(entry)
+        A1, A2 = invariants_of_entries(entry)
         two = one + one
         for kind in structure.kinds:
             if kind is K.PLUS_ONE:

@@ -10,7 +10,6 @@ depend on the parameters' units. Every evaluation is one batched Floquet problem
 from __future__ import annotations
 
 import warnings
-from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -188,8 +187,3 @@ class BoundaryProblem:
             if p.name not in (self.x[0], self.y[0])
         }
         return out
-
-
-def resolved_mapping(params: Mapping[str, NDArray], index: int) -> dict[str, float]:
-    """One point of a batch of parameters, as floats."""
-    return {k: float(np.ravel(v)[index]) for k, v in params.items()}

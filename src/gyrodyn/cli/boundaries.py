@@ -6,7 +6,6 @@ One command per built-in periodic model (options generated from its parameter sp
 
 from __future__ import annotations
 
-import re
 import sys
 from pathlib import Path
 from typing import Annotated
@@ -18,7 +17,7 @@ from gyrodyn.cli.common import check_writable, echo_json, fail, make_output_dir
 from gyrodyn.cli.spaces import option_names, parse_settings, parse_values, space_options
 from gyrodyn.errors import GyrodynError, InputError
 
-__all__ = ["boundaries_app", "parse_range_axis"]
+__all__ = ["boundaries_app"]
 
 boundaries_app = typer.Typer(
     help="Stability boundaries traced by continuation (tongues, tips, certified points).",
@@ -46,28 +45,6 @@ InteriorOption = Annotated[int, typer.Option(help="Interior scan lines each way 
 RtolOption = Annotated[float, typer.Option(help="Integration tolerance of the monodromies.")]
 JsonOption = Annotated[bool, typer.Option("--json", help="Print the JSON of the curves.")]
 
-_SPEC = re.compile(r"^\s*([A-Za-z0-9_-]+)\s*=\s*([^:]+):([^:]+?)\s*$")
-
-
-def parse_range_axis(spec: str, space, option: str) -> tuple[str, float, float]:
-    """``NAME=START:STOP`` (units allowed) -> (name, start_si, stop_si), checked."""
-    m = _SPEC.match(spec)
-    if not m:
-        example = next(iter(space)).name if len(space) else "NAME"
-        raise InputError(
-            option, f"cannot read {spec!r}", f"NAME=START:STOP, e.g. {example}=...:..."
-        )
-    name, start, stop = m.group(1), m.group(2), m.group(3)
-    if name not in space:
-        raise InputError(option, f"unknown parameter {name!r}", ", ".join(space.names))
-    p = space[name]
-    lo = p.parse(start, f"{option} {name} start")
-    hi = p.parse(stop, f"{option} {name} stop")
-    if not hi > lo:
-        raise InputError(option, f"{name}: stop <= start", "START < STOP")
-    p.check([lo, hi], f"{option} {name}")
-    return name, float(lo), float(hi)
-
 
 def run_boundaries_cli(
     model, values: dict[str, str], labels: dict[str, str], choices: dict[str, str], *,
@@ -88,7 +65,10 @@ def run_boundaries_cli(
         if not 0 <= interior <= 50:
             raise InputError("--interior", f"got {interior}", "0 to 50 lines each way")
         space = model.space
-        ax, ay = parse_range_axis(x, space, "--x"), parse_range_axis(y, space, "--y")
+        from gyrodyn.sweep.grid import parse_range
+
+        (px, *xr), (py, *yr) = parse_range(x, space, "--x"), parse_range(y, space, "--y")
+        ax, ay = (px.name, *xr), (py.name, *yr)
         if ax[0] == ay[0]:
             raise InputError("--y", f"the same parameter as --x ({ax[0]})", "two different")
         given = {k: v for k, v in values.items() if k not in (ax[0], ay[0])}

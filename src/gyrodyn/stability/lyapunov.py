@@ -33,6 +33,7 @@ __all__ = [
     "boundary_margins",
     "characteristic_coefficients",
     "classify_reciprocal",
+    "invariants_of_entries",
     "invariants_uncertainty",
     "lyapunov_region",
     "reciprocal_invariants",
@@ -91,11 +92,18 @@ def reciprocal_invariants(M: ArrayLike) -> tuple[NDArray, NDArray]:
     A1, A2 : ndarray, shape (...)
     """
     M = np.asarray(M, dtype=float)
-    A1 = -np.trace(M, axis1=-2, axis2=-1)
-    A2 = np.zeros(M.shape[:-2])
+    return invariants_of_entries(lambda i, j: M[..., i, j])
+
+
+def invariants_of_entries(entry):
+    """(3.9)-(3.10) from the entries ``entry(i, j)`` of M, over any ring with +, -, *
+    (NumPy arrays, python-flint balls, dual numbers): the one transcription of the formulas."""
+    A1 = -(entry(0, 0) + entry(1, 1) + entry(2, 2) + entry(3, 3))
+    A2 = None
     for i in range(4):
         for j in range(i + 1, 4):
-            A2 = A2 + M[..., i, i] * M[..., j, j] - M[..., i, j] * M[..., j, i]
+            diag, cross = entry(i, i) * entry(j, j), entry(i, j) * entry(j, i)
+            A2 = diag - cross if A2 is None else A2 + diag - cross
     return A1, A2
 
 

@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 from gyrodyn.errors import InputError
 from gyrodyn.parameters import Parameter, ParameterSpace
 
-__all__ = ["Axis", "Parameter"]
+__all__ = ["Axis", "Parameter", "parse_range"]
 
 _SPEC = re.compile(r"^\s*([A-Za-z0-9_-]+)\s*=\s*([^:]+):([^:]+):\s*(\d+)\s*$")
 
@@ -62,16 +62,10 @@ class Axis:
                 f"cannot read {spec!r}",
                 f"NAME=START:STOP:COUNT, e.g. {example}=...:...:100",
             )
-        name, start, stop, count = m.group(1), m.group(2), m.group(3), int(m.group(4))
-        if name not in space:
-            raise InputError(option, f"unknown parameter {name!r}", ", ".join(space.names))
+        count = int(m.group(4))
+        p, lo, hi = parse_range(f"{m.group(1)}={m.group(2)}:{m.group(3)}", space, option)
         if not 2 <= count <= MAX_AXIS_POINTS:
             raise InputError(option, f"COUNT = {count}", f"2 <= COUNT <= {MAX_AXIS_POINTS}")
-        p = space[name]
-        lo = p.parse(start, f"{option} {name} start")
-        hi = p.parse(stop, f"{option} {name} stop")
-        if not hi > lo:
-            raise InputError(option, f"{name}: stop <= start", "START < STOP")
         return cls.linspace(p, lo, hi, count)
 
     def describe(self) -> dict:
@@ -82,3 +76,26 @@ class Axis:
             "stop": float(self.display[-1]),
             "count": int(self.values.size),
         }
+
+
+def parse_range(spec: str, space: ParameterSpace, option: str) -> tuple[Parameter, float, float]:
+    """``NAME=START:STOP`` (with units) -> (the parameter, start, stop in SI), START < STOP,
+    both in the parameter's range."""
+    name, sep, rest = spec.partition("=")
+    name = name.strip()
+    if not sep or not name:
+        example = next(iter(space)).name if len(space) else "NAME"
+        raise InputError(
+            option, f"cannot read {spec!r}", f"NAME=START:STOP, e.g. {example}=...:..."
+        )
+    if name not in space:
+        raise InputError(option, f"unknown parameter {name!r}", ", ".join(space.names))
+    parts = rest.split(":")
+    if len(parts) != 2:
+        raise InputError(option, f"cannot read {spec!r}", "NAME=START:STOP")
+    p = space[name]
+    lo = p.parse(parts[0].strip(), f"{option} {name} start")
+    hi = p.parse(parts[1].strip(), f"{option} {name} stop")
+    if not hi > lo:
+        raise InputError(option, f"{name}: stop <= start", "START < STOP")
+    return p, float(lo), float(hi)

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 from flint import acb_mat, arb, arb_mat
 
 from gyrodyn.errors import InputError
+from gyrodyn.stability.lyapunov import invariants_of_entries
 
 __all__ = [
     "Certificate",
@@ -84,12 +85,7 @@ def reciprocal_invariants_ball(M: arb_mat) -> tuple[arb, arb]:
         raise InputError(
             "M", f"a {M.nrows()}x{M.ncols()} matrix", "a 4x4 matrix (Lyapunov's (3.8))"
         )
-    A1 = -(M[0, 0] + M[1, 1] + M[2, 2] + M[3, 3])
-    A2 = arb(0)
-    for i in range(4):
-        for j in range(i + 1, 4):
-            A2 += M[i, i] * M[j, j] - M[i, j] * M[j, i]
-    return A1, A2
+    return invariants_of_entries(lambda i, j: M[i, j])
 
 
 def lyapunov_certificate(A1: arb, A2: arb) -> Certificate:
