@@ -151,6 +151,31 @@ def test_a_tongue_between_two_samples_is_found(mathieu_problem):
     assert abs(got[0] - cv["b"][4]) < 1e-9 and abs(got[1] - cv["a"][4]) < 1e-9
 
 
+def test_certified_mathieu_points_and_regions(mathieu_file):
+    """With certification: every traced point away from the tips is proved to hold a zero
+    whose box contains Hill's value, and each region's verdict is proved at its point (Hill:
+    unstable below a_0 and inside b_r < a < a_r)."""
+    P = BoundaryProblem(load_system(mathieu_file), ("q", 0.5, 1.5), ("a", -1.0, 5.0))
+    bset = trace_boundaries(P, samples=101, interior=1, max_step=0.05, certify=True)
+    for c in bset.curves:
+        traced = np.isfinite(c.accuracy)
+        assert np.all(c.certified[traced]), c.kind
+        q_lo, q_hi, a_lo, a_hi = c.enclosure[c.certified].T
+        assert np.all(q_lo == q_hi)
+        for q, lo, hi in zip(q_lo, a_lo, a_hi, strict=True):
+            ref, _ = _hill_nearest(q, 0.5 * (lo + hi), c.kind)
+            assert lo <= ref <= hi
+    assert bset.regions
+    for rg in bset.regions:
+        q, a = P.to_display(rg.u, rg.v)
+        cv = mathieu_characteristic_values(float(q))
+        hill_unstable = a < cv["a"][0] or any(
+            min(cv["a"][r], cv["b"][r]) < a < max(cv["a"][r], cv["b"][r]) for r in (1, 2, 3)
+        )
+        assert rg.unstable == hill_unstable
+        assert rg.certificate.verdict.value == ("disproved" if hill_unstable else "proved")
+
+
 @pytest.fixture(scope="module")
 def two_rotor():
     from gyrodyn.models.two_rotor_gyrocompass.space import TWO_ROTOR

@@ -38,7 +38,8 @@ def _tongue_widths(bset, tongue) -> list[dict]:
 
 
 def to_dict(bset) -> dict:
-    """``curves``, ``tongues``, ``resonances``, ``touches``, ``tips``, ``crossings``,
+    """``curves``, ``tongues``, ``regions`` (one interior point each, with its validated
+    verdict under certification), ``resonances``, ``touches``, ``tips``, ``crossings``,
     ``timings`` and the plane, in the parameters' display units."""
     P = bset.problem
     xname, yname = P.x[0], P.y[0]
@@ -102,11 +103,24 @@ def to_dict(bset) -> dict:
         x, y = P.to_display(np.array([u]), np.array([v]))
         return {xname: _num(x[0]), yname: _num(y[0])}
 
+    regions = []
+    for rg in bset.regions:
+        item = {"verdict": "unstable" if rg.unstable else "stable",
+                "bounded_by": rg.bounded_by, "point": pt(rg.u, rg.v), "certificate": None}  # fmt: skip
+        if rg.certificate is not None:
+            c = rg.certificate
+            confirms = (c.verdict.value == "disproved") if rg.unstable else (
+                c.verdict.value == "proved")  # fmt: skip
+            item["certificate"] = {"verdict": c.verdict.value, "property": c.property,
+                                   "reason": c.reason, "confirms": confirms}  # fmt: skip
+        regions.append(item)
+
     return {
         "plane": P.describe(),
         "structure": P.structure.describe(),
         "curves": curves,
         "tongues": tongues,
+        "regions": regions,
         "resonances": resonances,
         "touches": touches,
         "tips": [{**pt(u, v), "curves": [i, j]} for u, v, i, j in bset.tips],

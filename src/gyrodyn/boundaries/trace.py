@@ -8,7 +8,8 @@
    differ (a zero of the Krein discriminant off the unit circle, or a multiplier through +1
    while another pair is already off the circle, changes the kind of instability only).
 4. Tongues: on each scan line, an unstable interval between two zeros joins their curves
-   into one region; each region is labelled by the resonance predicted at a constant-
+   into one region; every region between the curves gets an interior point (with
+   certification, its verdict is proved there); each tongue is labelled by the resonance predicted at a constant-
    coefficient edge (:mod:`~gyrodyn.boundaries.resonances`) where its curves end.
 5. Tips (two curves of a tongue ending together) and crossings (curves of different kinds
    meeting) are listed.
@@ -29,7 +30,7 @@ from gyrodyn.boundaries.problem import BoundaryProblem
 from gyrodyn.boundaries.resonances import Resonance, constant_edges, predict_resonances
 from gyrodyn.boundaries.seeds import ScanLine, Touch, default_lines, scan
 
-__all__ = ["BoundaryCurve", "BoundarySet", "Tongue", "trace_boundaries"]
+__all__ = ["BoundaryCurve", "BoundarySet", "Region", "Tongue", "trace_boundaries"]
 
 
 @dataclass
@@ -104,6 +105,7 @@ class BoundarySet:
     crossings: list[tuple[float, float, int, int]]
     lines: list[ScanLine]
     timings: dict[str, float]
+    regions: list[Region] = field(default_factory=list)
 
     def to_dict(self) -> dict:
         """The JSON of ``gyrodyn boundaries --json`` (display units)."""
@@ -190,45 +192,105 @@ def _find(parent, i):
     return i
 
 
-def _tongues(problem, lines, roots, curve_of, curves) -> list[Tongue]:
-    """Unstable intervals between consecutive zeros on each scan line -> regions of curves."""
-    by_line: dict[int, list[tuple[float, int]]] = {}
+@dataclass(frozen=True)
+class _Interval:
+    """A stretch of a scan line between consecutive zeros (curve -1: the line's end)."""
+
+    line: int
+    t_lo: float
+    t_hi: float
+    below: int
+    above: int
+    unstable: bool
+
+
+def _intervals(problem, lines, roots, curve_of) -> list[_Interval]:
+    """Every scan line cut at its zeros, each stretch's verdict at its midpoint (one batch)."""
+    by_line: dict[int, list[tuple[float, int]]] = {k: [] for k in range(len(lines))}
     for r_idx, r in enumerate(roots):
         if curve_of[r_idx] >= 0:
-            by_line.setdefault(r.line, []).append((r.t, int(curve_of[r_idx])))
-    mids, info = [], []
+            by_line[r.line].append((r.t, int(curve_of[r_idx])))
+    cuts = []
     for line, lst in by_line.items():
-        lst.sort()
+        lst = [(0.0, -1), *sorted(lst), (1.0, -1)]
         for (ta, ca), (tb, cb) in itertools.pairwise(lst):
-            if tb - ta <= 0:
-                continue
-            mids.append(lines[line].points(np.array([0.5 * (ta + tb)])))
-            info.append((line, ta, tb, ca, cb))
-    if not mids:
+            if tb - ta > 0:
+                cuts.append((line, ta, tb, ca, cb))
+    if not cuts:
         return []
-    u = np.concatenate([m[0] for m in mids])
-    v = np.concatenate([m[1] for m in mids])
-    ev = problem.evaluate(u, v)
+    mids = [lines[c[0]].points(np.array([0.5 * (c[1] + c[2])])) for c in cuts]
+    ev = problem.evaluate(np.concatenate([m[0] for m in mids]),
+                          np.concatenate([m[1] for m in mids]))  # fmt: skip
     unstable = ~stable_side(ev.M, problem.structure) & ev.ok
-    parent = list(range(len(curves)))
+    return [_Interval(*c, bool(unstable[q])) for q, c in enumerate(cuts)]
+
+
+def _tongues(intervals: list[_Interval], n_curves: int) -> list[Tongue]:
+    """Unstable stretches between two zeros join their curves into one region: a tongue."""
+    parent = list(range(n_curves))
     crossing_of: dict[int, list] = {}
-    for q, (line, ta, tb, ca, cb) in enumerate(info):
-        if not unstable[q]:
+    for iv in intervals:
+        if not iv.unstable or iv.below < 0 or iv.above < 0:
             continue
-        ra, rb = _find(parent, ca), _find(parent, cb)
+        ra, rb = _find(parent, iv.below), _find(parent, iv.above)
         if ra != rb:
             parent[rb] = ra
-        crossing_of.setdefault(ca, []).append((line, ta, tb))
+        crossing_of.setdefault(iv.below, []).append((iv.line, iv.t_lo, iv.t_hi))
     groups: dict[int, list[int]] = {}
     crosses: dict[int, list] = {}
     for c, lst in crossing_of.items():
-        root = _find(parent, c)
-        crosses.setdefault(root, []).extend(lst)
-    for c in range(len(curves)):
+        crosses.setdefault(_find(parent, c), []).extend(lst)
+    for c in range(n_curves):
         root = _find(parent, c)
         if root in crosses:
             groups.setdefault(root, []).append(c)
     return [Tongue(sorted(g), "", None, sorted(crosses[root])) for root, g in groups.items()]
+
+
+@dataclass
+class Region:
+    """A region between the traced curves, told apart by the curves that bound it on the
+    scan lines, with one interior point (the middle of its widest stretch). Every region a
+    scan line crosses is listed at least once; one that different lines see between
+    different curves is listed once per such pair (each with its own point).
+
+    Attributes
+    ----------
+    unstable : bool
+        The float verdict at the point.
+    bounded_by : list of int
+        Curves that bound it (indices into :attr:`BoundarySet.curves`).
+    u, v : float
+        The interior point (scaled coordinates).
+    certificate : object or None
+        With certification: the validated verdict at the point
+        (:func:`~gyrodyn.boundaries.certified.certify_interior`).
+    """
+
+    unstable: bool
+    bounded_by: list[int]
+    u: float
+    v: float
+    certificate: object = None
+
+
+def _regions(lines, intervals: list[_Interval], tongues: list[Tongue]) -> list[Region]:
+    tongue_of = {c: k for k, tg in enumerate(tongues) for c in tg.curves}
+    best: dict[tuple, _Interval] = {}
+    for iv in intervals:
+        bound = frozenset(c for c in (iv.below, iv.above) if c >= 0)
+        if iv.unstable and iv.below in tongue_of:
+            key = ("tongue", tongue_of[iv.below])
+        else:
+            key = (iv.unstable, bound)
+        if key not in best or iv.t_hi - iv.t_lo > best[key].t_hi - best[key].t_lo:
+            best[key] = iv
+    out = []
+    for key, iv in best.items():
+        u, v = lines[iv.line].points(np.array([0.5 * (iv.t_lo + iv.t_hi)]))
+        bound = tongues[key[1]].curves if key[0] == "tongue" else sorted(key[1])
+        out.append(Region(iv.unstable, list(bound), float(u[0]), float(v[0])))
+    return out
 
 
 def _end_rays(pts: NDArray) -> list[tuple[NDArray, NDArray]]:
@@ -408,7 +470,9 @@ def trace_boundaries(
     timings["continuation_s"] = time.perf_counter() - t1
 
     t2 = time.perf_counter()
-    tongues = _tongues(problem, lines, roots, curve_of, raw)
+    intervals = _intervals(problem, lines, roots, curve_of)
+    tongues = _tongues(intervals, len(raw))
+    regions = _regions(lines, intervals, tongues)
     edges = constant_edges(problem)
     resonances = predict_resonances(problem, edges)
     _label(tongues, raw, resonances)
@@ -424,10 +488,12 @@ def trace_boundaries(
         t3 = time.perf_counter()
         if progress:
             progress("certification")
-        from gyrodyn.boundaries.certified import certify_curves
+        from gyrodyn.boundaries.certified import certify_curves, certify_interior
 
         certify_curves(problem, curves)
+        for region in regions:  # one validated point proves each region's verdict
+            region.certificate = certify_interior(problem, region.u, region.v)
         timings["certification_s"] = time.perf_counter() - t3
     timings["total_s"] = time.perf_counter() - t0
     return BoundarySet(problem, curves, tongues, touches, resonances, tips, crossings, lines,
-                       timings)  # fmt: skip
+                       timings, regions)  # fmt: skip

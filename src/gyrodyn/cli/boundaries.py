@@ -119,6 +119,11 @@ def run_boundaries_cli(
         con.print(f"  tongue {tg['label']}: curves {tg['curves']}, tip {tip_text}, "
                   f"widest crossing {widest:.4g}" if widest is not None else
                   f"  tongue {tg['label']}: curves {tg['curves']}, tip {tip_text}")  # fmt: skip
+    regions = summary["regions"]
+    if certify:
+        confirmed = sum(1 for r in regions if r["certificate"] and r["certificate"]["confirms"])
+        con.print(f"  {len(regions)} regions, the verdict proved at an interior point of "
+                  f"{confirmed}")  # fmt: skip
     con.print("wrote " + ", ".join(files))
 
 
