@@ -155,9 +155,11 @@ class FloquetSolution:
         uncertainty of A1, A2; ``-1`` (not applicable) unless :attr:`reciprocal`.
     growth_rate : ndarray, shape (...)
         ``max log|rho| / T`` (1/s); 0 on the stable side (of the verdict that applies).
-    reciprocity_residual, symplecticity_residual : ndarray, shape (...)
-        Invariant checks (``nan`` where no symplectic form is known, where n != 4 for the
-        reciprocity of ``det(rho I - M)``, and where M is stored rescaled).
+    reciprocity_given, symplecticity_given : ndarray, shape (...), optional
+        The invariant checks, where the caller has them; otherwise
+        :attr:`reciprocity_residual` and :attr:`symplecticity_residual` compute them from
+        the monodromy on first use (``nan`` where no symplectic form is known, where n != 4
+        for the reciprocity of ``det(rho I - M)``, and where M is stored rescaled).
     log_rho : ndarray, complex, shape (..., n), optional
         The log multipliers (see :attr:`log_multipliers`).
     reciprocal : bool
@@ -172,8 +174,8 @@ class FloquetSolution:
     A2: NDArray
     verdict: NDArray
     growth_rate: NDArray
-    reciprocity_residual: NDArray
-    symplecticity_residual: NDArray
+    reciprocity_given: NDArray | None = None
+    symplecticity_given: NDArray | None = None
     log_rho: NDArray | None = None
     reciprocal: bool | None = None
 
@@ -202,6 +204,30 @@ class FloquetSolution:
     def dimension(self) -> int:
         """n, the number of multipliers of each point."""
         return int(np.shape(self.multipliers)[-1])
+
+    @cached_property
+    def reciprocity_residual(self) -> NDArray:
+        """``max(|c1 - c3|, |c4 - 1|)`` of ``det(rho I - M)`` per point (``nan`` where n != 4
+        or M is stored rescaled); computed on first use (a chart does not need it)."""
+        if self.reciprocity_given is not None:
+            return self.reciprocity_given
+        M, unchecked = self.monodromy.matrix, _unchecked(self.monodromy)
+        if M.shape[-1] != 4:
+            return np.full(unchecked.shape, np.nan)
+        with np.errstate(invalid="ignore", over="ignore"):
+            return np.where(unchecked, np.nan, reciprocity_residual(M))
+
+    @cached_property
+    def symplecticity_residual(self) -> NDArray:
+        """``||M^T J M - J|| / ||J||`` per point (``nan`` where no symplectic form is known or
+        M is stored rescaled); computed on first use."""
+        if self.symplecticity_given is not None:
+            return self.symplecticity_given
+        J, unchecked = self.system.symplectic_form, _unchecked(self.monodromy)
+        if J is None:
+            return np.full(unchecked.shape, np.nan)
+        with np.errstate(invalid="ignore", over="ignore"):
+            return np.where(unchecked, np.nan, symplecticity_residual(self.monodromy.matrix, J))
 
     @cached_property
     def general_verdict(self) -> NDArray:
@@ -536,14 +562,7 @@ def _solve_reciprocal(system: LinearPeriodicSystem, res: MonodromyResult) -> Flo
     period = np.broadcast_to(np.asarray(system.period_s, dtype=float), A1.shape)
     growth = np.maximum(log_rho[..., 0].real, 0.0) / period
     growth = np.where(verdict == ReciprocalVerdict.STABLE.code, 0.0, growth)
-    if system.symplectic_form is not None:
-        symp = symplecticity_residual(M, system.symplectic_form)
-    else:
-        symp = np.full(A1.shape, np.nan)
-    recip = reciprocity_residual(M)
-    if np.any(scale > 0):  # M exp(-s) is neither symplectic nor reciprocal: no check there
-        recip, symp = (np.where(scale > 0, np.nan, r) for r in (recip, symp))
-    return FloquetSolution(system, res, mult, A1, A2, verdict, growth, recip, symp, log_rho, True)
+    return FloquetSolution(system, res, mult, A1, A2, verdict, growth, None, None, log_rho, True)
 
 
 def _solve_general(system: LinearPeriodicSystem, res: MonodromyResult) -> FloquetSolution:
@@ -576,17 +595,21 @@ def _solve_general(system: LinearPeriodicSystem, res: MonodromyResult) -> Floque
     growth = np.maximum(log_rho[..., 0].real, 0.0) / period
     growth = np.where(np.isin(codes, _GENERAL_STABLE), 0.0, growth)
     nan = np.full(shape, np.nan)
-    with np.errstate(invalid="ignore", over="ignore"):
-        recip = reciprocity_residual(M) if M.shape[-1] == 4 else nan
-        symp = nan if J is None else symplecticity_residual(M, J)
-    # M exp(-s) is neither symplectic nor reciprocal: no check there
-    recip, symp = (np.where(big | ~finite, np.nan, r) for r in (recip, symp))
     sol = FloquetSolution(
-        system, res, mult, nan, nan.copy(), np.full(shape, -1, dtype=np.int8), growth, recip,
-        symp, log_rho, False,
+        system, res, mult, nan, nan.copy(), np.full(shape, -1, dtype=np.int8), growth, None,
+        None, log_rho, False,
     )  # fmt: skip
     sol.__dict__["general_verdict"] = codes  # the cached_property, computed already
     return sol
+
+
+def _unchecked(res: MonodromyResult) -> NDArray:
+    """Points whose M the invariant checks cannot judge: not finite, or stored as
+    ``M exp(-s)`` (neither symplectic nor reciprocal)."""
+    M = res.matrix
+    scale = 0.0 if res.log_scale is None else res.log_scale
+    big = np.broadcast_to(np.asarray(scale, dtype=float), M.shape[:-2]) > 0
+    return big | ~np.all(np.isfinite(M), axis=(-2, -1))
 
 
 def _general_codes(res: MonodromyResult, mult: NDArray, J: NDArray | None) -> NDArray:
