@@ -15,13 +15,19 @@ import math
 import pytest
 
 from conftest import ERROR_KEYS
-from gyrodyn.analysis.compass_errors import speed_error_first_order_rad, speed_error_rad
+from gyrodyn.analysis.compass_errors import (
+    intercardinal_rolling_components,
+    intercardinal_rolling_error_rad,
+    speed_error_first_order_rad,
+    speed_error_rad,
+)
 from gyrodyn.analysis.two_rotor_errors import two_rotor_errors
 from gyrodyn.constants import KNOT_M_S
 from gyrodyn.constants.earth import EARTH
 from gyrodyn.errors import InputError
 from gyrodyn.models.single_rotor_compass import SingleRotorCompass
 from gyrodyn.models.two_rotor_gyrocompass.heading_model import TwoRotorHeadingModel
+from gyrodyn.scenarios.ship import Oscillation
 
 PHI45 = math.radians(45.0)
 KN20 = 20 * KNOT_M_S
@@ -154,6 +160,24 @@ def test_the_undamped_compass(undamped):
     assert undamped["ballistic_throw_deg"] == pytest.approx(new - undamped["speed_error_deg"])
     assert sim["ballistic_throw_deg"] == pytest.approx(undamped["ballistic_throw_deg"], abs=1e-9)
     assert sim["ballistic_residual_deg"] < 1e-4
+
+
+def test_the_two_rotor_design_suppresses_the_intercardinal_rolling_error():
+    """IMO A.424(XI)'s worst rolling (5 deg, 10 s, 0.22 m/s^2 at the element) on NE/SE at
+    45 deg: the single-rotor compass's quadrantal error is the rectified product of the
+    accelerations, (M/H) <f_N f_E> / (g^2 w_x) = -4.17 deg on the true course (its own test
+    checks it against simulation); the two-rotor compass's equations (1.2) hold no such
+    product, and its simulated quadrantal part stays below 1e-4 of that."""
+    amplitude, period = math.radians(5.0), 10.0
+    lever = 0.22 / (amplitude * (2 * math.pi / period) ** 2)
+    phi = math.radians(45.0)
+    single = intercardinal_rolling_error_rad(
+        SingleRotorCompass().control_rate_per_s, phi, math.radians(45.0), 0.22
+    )
+    rolling = Oscillation(amplitude, period, phase_rad=math.pi / 2)  # no ballistic kick
+    parts = intercardinal_rolling_components(TwoRotorHeadingModel(), phi, rolling, lever)
+    assert abs(parts["quadrantal_rad"]) < 1e-4 * abs(single)
+    assert abs(parts["sin_course_rad"]) < 1e-4 * abs(single)
 
 
 def test_json_serializable(damped_turn, undamped):

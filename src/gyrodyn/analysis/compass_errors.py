@@ -71,6 +71,7 @@ __all__ = [
     "damping_factor",
     "damping_ratio",
     "error_record",
+    "intercardinal_rolling_components",
     "intercardinal_rolling_error_rad",
     "json_deg",
     "json_float",
@@ -360,6 +361,67 @@ def intercardinal_rolling_error_rad(
 
 
 # ------------------------------------------------------------------------ measurements
+def intercardinal_rolling_components(
+    model,
+    latitude_rad: float,
+    rolling,
+    lever_arm_m: float,
+    *,
+    course_rad: float = math.pi / 4,
+    duration_s: float = 8 * 3600.0,
+    average_s: float = 7200.0,
+) -> dict[str, float]:
+    """The steady rolling error of any heading model, split by its course dependence.
+
+    Two runs under harmonic rolling at rest, on the course K and on 180 deg - K, each less
+    its run without rolling, averaged over the last ``average_s`` (whole roll periods by
+    far): ``e(K) = a sin K + b sin 2K`` gives the quadrantal (intercardinal) part
+    ``b = (e(K) - e(180 - K)) / (2 sin 2K)`` and the part ``a`` that follows sin K (both
+    courses see it alike). For the single-rotor compass ``b`` is
+    :func:`intercardinal_rolling_error_rad` (the rectified product of the accelerations on
+    the pendulous element); it measures how far a design suppresses that error.
+
+    Parameters
+    ----------
+    model
+        A heading model (:mod:`gyrodyn.models.heading`): ``simulate_heading``.
+    latitude_rad : float
+    rolling : Oscillation
+        The roll (:class:`gyrodyn.scenarios.ship.Oscillation`), phase as given.
+    lever_arm_m : float
+        Height of the suspension point above the roll axis (m).
+    course_rad : float
+        K, not a cardinal course (default 45 deg).
+
+    Returns
+    -------
+    dict
+        ``quadrantal_rad`` (b), ``sin_course_rad`` (a), ``course_rad``, ``error_rad``
+        (e(K), e(180 - K)).
+    """
+    s2 = math.sin(2 * course_rad)
+    if abs(s2) < 0.1:
+        raise InputError("course", f"{math.degrees(course_rad):.6g} deg", "an intercardinal "
+                         "course (|sin 2K| >= 0.1): on cardinal courses the parts coincide")  # fmt: skip
+    if not 0 < average_s < duration_s:
+        raise InputError("average", f"{average_s!r} s", "0 < average < duration")
+    errors = []
+    for K in (course_rad, math.pi - course_rad):
+        base = Maneuver.constant(latitude_rad, 0.0, K)
+        rolled = base.with_oscillations(rolling=rolling, lever_arm_m=lever_arm_m)
+        run = model.simulate_heading(rolled, duration_s=duration_s, sample_s=60.0)
+        still = model.simulate_heading(base, duration_s=duration_s, sample_s=60.0)
+        last = run.t_s >= duration_s - average_s
+        errors.append(float(np.mean(run.heading_error_rad[last] - still.heading_error_rad[last])))
+    e1, e2 = errors
+    return {
+        "quadrantal_rad": (e1 - e2) / (2 * s2),
+        "sin_course_rad": (e1 + e2) / (2 * math.sin(course_rad)),
+        "course_rad": course_rad,
+        "error_rad": (e1, e2),
+    }
+
+
 def _extrema(t: NDArray, x: NDArray, skip_s: float = 0.0) -> list[tuple[float, float, float]]:
     """Turning points ``(time, value, second derivative)`` of a sampled swing after
     ``skip_s``, each from the parabola through its sample and the two neighbours."""
