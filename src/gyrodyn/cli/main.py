@@ -161,27 +161,43 @@ def reproduce(
 
 @app.command("models")
 def models_cmd(as_json: JsonFlag = False) -> None:
-    """The built-in models and their parameter spaces (periodic ones for chart and floquet,
-    and drift gimbal's): name, unit, default, valid range and its reason, doc and source of
-    every parameter."""
+    """The built-in models and their parameter spaces (periodic ones for chart, floquet and
+    boundaries, drift gimbal's, the heading models of errors and type-test), with the commands
+    that take each: name, unit, default, valid range and its reason, doc and source of every
+    parameter."""
     from rich.table import Table
 
-    from gyrodyn.models.catalog import parameter_spaces, periodic_models
+    from gyrodyn.models.catalog import model_entries, periodic_models
 
     periodic = periodic_models()
     described = []
-    for name, (title, space) in parameter_spaces().items():
-        if name in periodic:
-            described.append({**periodic[name].describe(), "periodic": True})
+    by_name: dict[str, dict] = {}
+    for name, title, space, commands in model_entries():
+        if "chart" in commands:
+            entry = {**periodic[name].describe(), "periodic": True}
         else:
-            described.append({"name": name, "title": title, "periodic": False,
-                              **space.describe()})  # fmt: skip
+            entry = {"name": name, "title": title, "periodic": False, **space.describe()}
+        entry["commands"] = list(commands)
+        if name in by_name:  # one entry per name: the second model of a name beside the first
+            by_name[name]["commands"] += entry["commands"]
+            by_name[name]["heading"] = entry
+            continue
+        by_name[name] = entry
+        described.append(entry)
     if as_json:
         echo_json({"models": described})
         return
     console = Console(width=None if sys.stdout.isatty() else 140)
+    tables = []
     for m in described:
-        t = Table(title=f"{m['name']}: {m['title']}")
+        first = dict(m)
+        if "heading" in m:
+            first["commands"] = [c for c in m["commands"] if c not in m["heading"]["commands"]]
+            tables += [first, m["heading"]]
+        else:
+            tables.append(m)
+    for m in tables:
+        t = Table(title=f"{m['name']} ({', '.join(m['commands'])}): {m['title']}")
         for col in ("option", "meaning", "unit", "default", "valid range"):
             t.add_column(col)
         for p in m["parameters"]:
