@@ -10,6 +10,7 @@ from scipy.optimize import brentq
 
 from gyrodyn.constants.earth import EARTH, KNOT_M_S
 from gyrodyn.errors import InputError, NumericalError, TuningWarning
+from gyrodyn.models import heading as heading_module
 from gyrodyn.models.heading import HeadingModel, HeadingRun
 from gyrodyn.models.two_rotor_gyrocompass import (
     TwoRotorGyrocompass,
@@ -396,7 +397,7 @@ def _affine_run(max_step, rtol=1e-10, atol=1e-12, duration_s=400.0, n_out=41):
     x0 = np.array([0.1, 1e-3, 0.0, 0.0, 2e-3])
     t_out = np.linspace(0.0, duration_s, n_out)
     corners = leg_corners(motion, duration_s)
-    return heading_model._integrate_affine(
+    return heading_module.integrate_affine(
         coef.matrix, coef.forcing, x0, t_out, corners, max_step, rtol=rtol, atol=atol,
         what="test compass",
     )  # fmt: skip

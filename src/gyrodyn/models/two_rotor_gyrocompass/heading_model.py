@@ -33,7 +33,12 @@ from numpy.typing import NDArray
 
 from gyrodyn.constants.earth import EARTH, Earth
 from gyrodyn.errors import InputError, NumericalError
-from gyrodyn.models.heading import STEPS_PER_OSCILLATION, HeadingRun, integrate_along
+from gyrodyn.models.heading import (
+    STEPS_PER_OSCILLATION,
+    HeadingRun,
+    integrate_affine,
+    integrate_along,
+)
 from gyrodyn.models.two_rotor_gyrocompass.coefficients import _coefficients
 from gyrodyn.models.two_rotor_gyrocompass.compass import COMPASS_PARAMETERS, TwoRotorGyrocompass
 from gyrodyn.models.two_rotor_gyrocompass.damper import (
@@ -395,7 +400,7 @@ class TwoRotorHeadingModel:
         matrix, forcing = coef.matrix, coef.forcing
         period = shortest_oscillation_s(maneuver)
         if math.isfinite(period):  # rolling or pitching: the same DOP853, batched
-            out = _integrate_affine(
+            out = integrate_affine(
                 matrix, forcing, x, t_out, leg_corners(maneuver, float(t_out[-1])),
                 period / STEPS_PER_OSCILLATION, rtol=rtol, atol=atol_rad,
                 what="damped two-rotor compass",
@@ -409,162 +414,3 @@ class TwoRotorHeadingModel:
                                   what="damped two-rotor compass")  # fmt: skip
         angles = out / coef.state_scaling(t_out)
         return angles[:, 0], angles[:, 1], angles[:, 4]
-
-
-# --- the damped equations under rolling: DOP853 in fixed steps, batched over the steps ---------
-
-#: Steps of one chunk of the batched integration (its arrays then take some 10 MB).
-_CHUNK_STEPS = 2048
-#: Most steps between two nodes of the step grid: longer output intervals are split, so that a
-#: chunk holds whole intervals.
-_MAX_INTERVAL_STEPS = 256
-#: Times an interval whose steps fail the error test is halved before the run gives up.
-_MAX_REFINEMENTS = 8
-
-
-def _dop853_tableau():
-    """The coefficients of ``solve_ivp``'s DOP853 (Hairer, Norsett & Wanner), those of the
-    adaptive integration this replaces under rolling: A, B, C of the 12 stages, E3, E5."""
-    from scipy.integrate._ivp import dop853_coefficients as dop
-
-    n = dop.N_STAGES
-    return dop.A[:n, :n], dop.B, dop.C[:n], dop.E3, dop.E5
-
-
-def _step_grid(nodes: NDArray, counts: NDArray) -> tuple[NDArray, NDArray]:
-    """Start and end of the steps that split each interval of ``nodes`` into ``counts`` equal
-    ones; an interval's last step ends exactly on its node."""
-    k = np.repeat(np.arange(counts.size), counts)
-    first = np.concatenate([[0], np.cumsum(counts)[:-1]])
-    j = np.arange(k.size) - first[k]
-    width = (nodes[1:] - nodes[:-1])[k] / counts[k]
-    t0 = nodes[k] + j * width
-    t1 = np.where(j + 1 == counts[k], nodes[k + 1], nodes[k] + (j + 1) * width)
-    return t0, t1
-
-
-def _step_matrices(matrix, forcing, t0: NDArray, t1: NDArray, m: int):
-    """The DOP853 step of ``x' = A(t) x + b(t)`` as matrices of the augmented state ``(x, 1)``.
-
-    For a linear system a step is linear in its start: ``y1 = M y0``, and the two error
-    estimates of the method are ``E5 y0`` and ``E3 y0``. Returns M, shape (n, m+1, m+1), and
-    E5, E3, shape (n, m, m+1), for the steps ``[t0, t1]``. The stages at a step's end take
-    the time one rounding below it, so that at a corner of the legs (where the accelerations
-    jump) the step sees only its own leg.
-    """
-    a_rk, b_rk, c_rk, e3, e5 = _dop853_tableau()
-    stages = c_rk.size
-    n, k = t0.size, m + 1
-    h = t1 - t0
-    end = np.nextafter(t1, t0)
-    times = np.minimum(t0[:, None] + c_rk[None, :] * h[:, None], end[:, None])
-    times = np.concatenate([times, end[:, None]], axis=1)  # the last: f at the end, for E3, E5
-    flat = times.ravel()
-    aug = np.zeros((flat.size, k, k))
-    aug[:, :m, :m] = matrix(flat)
-    aug[:, :m, m] = forcing(flat)
-    aug = aug.reshape(n, stages + 1, k, k)
-    eye = np.eye(k)
-    hs = h[:, None, None]
-    K = np.empty((stages + 1, n, k, k))
-    for s in range(stages):
-        Y = eye + hs * np.tensordot(a_rk[s, :s], K[:s], axes=(0, 0)) if s else eye
-        K[s] = aug[:, s] @ Y
-    M = eye + hs * np.tensordot(b_rk, K[:stages], axes=(0, 0))
-    K[stages] = aug[:, stages] @ M
-    E5 = np.tensordot(e5, K, axes=(0, 0))[:, :m]
-    E3 = np.tensordot(e3, K, axes=(0, 0))[:, :m]
-    return M, E5, E3
-
-
-def _integrate_affine(matrix, forcing, x0, t_out, corners, max_step, *, rtol, atol, what):
-    """``x' = A(t) x + b(t)`` on the grid ``t_out``: DOP853 in fixed steps, batched.
-
-    Under rolling and pitching the adaptive integration steps at its cap (1/8 of the
-    shortest period) throughout, its error estimate far below the tolerance: its cost is that
-    of evaluating A(t) and b(t) from Python, one call per stage. Here the steps are fixed in
-    advance: every output interval, split at the corners of the legs, in equal steps of at
-    most ``max_step``; A(t) and b(t) are evaluated for all stages of a chunk of steps at once,
-    each step becomes a matrix of the augmented state (the system being linear), and the
-    state is carried across the matrices. The method, the cap and the error test are those of
-    ``solve_ivp``'s DOP853: its error norm, with the same ``rtol`` and ``atol``, below 1 on
-    every step; an interval with a step that fails it is halved and its chunk redone.
-
-    Parameters
-    ----------
-    matrix, forcing : callable
-        ``t -> A(t)``, shape (..., m, m), and ``t -> b(t)``, shape (..., m), for an array t.
-    x0 : ndarray, shape (m,)
-    t_out : ndarray, shape (n,)
-        Increasing output times (s), from 0.
-    corners : ndarray
-        Times where the coefficients may jump (steps end there).
-    max_step : float
-        Largest step (s).
-    rtol, atol : float
-        Tolerances of the error test.
-    what : str
-        The compass, for the message of a failed integration.
-
-    Returns
-    -------
-    ndarray, shape (n, m)
-
-    Raises
-    ------
-    NumericalError
-        A state that is not finite, or steps that still fail the error test after
-        :data:`_MAX_REFINEMENTS` halvings.
-    """
-    m = x0.size
-    end = float(t_out[-1])
-    nodes = np.union1d(t_out, corners[(corners > 0) & (corners < end)])
-    pieces = np.ceil(np.diff(nodes) / (_MAX_INTERVAL_STEPS * max_step) * (1.0 - 1e-12))
-    nodes = np.append(_step_grid(nodes, np.maximum(pieces, 1.0).astype(int))[0], end)
-    counts = np.maximum(np.ceil(np.diff(nodes) / max_step * (1.0 - 1e-12)), 1.0).astype(int)
-    depth = np.zeros(counts.size, dtype=int)
-    states = [np.append(np.asarray(x0, dtype=float), 1.0)]  # at the nodes done so far
-    i = 0  # the first interval of the chunk
-    while i < counts.size:
-        j = i + max(1, int(np.searchsorted(np.cumsum(counts[i:]), _CHUNK_STEPS, side="right")))
-        t0, t1 = _step_grid(nodes[i : j + 1], counts[i:j])
-        M, E5, E3 = _step_matrices(matrix, forcing, t0, t1, m)
-        y = np.empty((t0.size + 1, m + 1))
-        y[0] = state = states[i]
-        for k in range(t0.size):
-            state = M[k] @ state
-            y[k + 1] = state
-        if not np.all(np.isfinite(y)):
-            bad = int(np.argmin(np.all(np.isfinite(y), axis=1)))
-            raise NumericalError(
-                f"the integration of the {what} failed at t = {t0[bad - 1]:.6g} s: the state "
-                "is not finite", "Try a shorter run",
-            )  # fmt: skip
-        # the error norm of solve_ivp's DOP853, step by step
-        scale = atol + rtol * np.maximum(np.abs(y[:-1, :m]), np.abs(y[1:, :m]))
-        with np.errstate(over="ignore", invalid="ignore"):
-            err5 = np.einsum("kij,kj->ki", E5, y[:-1]) / scale
-            err3 = np.einsum("kij,kj->ki", E3, y[:-1]) / scale
-            n5, n3 = np.sum(err5**2, axis=1), np.sum(err3**2, axis=1)
-            denom = np.sqrt((n5 + 0.01 * n3) * m)
-            norm = (t1 - t0) * n5 / np.where(denom > 0, denom, 1.0)
-        failed = ~(norm < 1.0)  # an overflowing estimate (NaN) fails too
-        ends = np.cumsum(counts[i:j])
-        if np.any(failed):
-            bad = i + np.unique(np.searchsorted(ends, np.flatnonzero(failed), side="right"))
-            if np.any(depth[bad] >= _MAX_REFINEMENTS):
-                raise NumericalError(
-                    f"the integration of the {what} did not meet rtol = {rtol:.3g}, atol = "
-                    f"{atol:.3g} near t = {float(nodes[bad[0]]):.6g} s with steps of "
-                    f"{max_step / 2**_MAX_REFINEMENTS:.3g} s",
-                    "Try a looser rtol, or a shorter run",
-                )  # fmt: skip
-            # each half keeps the interval's count of steps: the steps are halved
-            depth[bad] += 1
-            nodes = np.insert(nodes, bad + 1, 0.5 * (nodes[bad] + nodes[bad + 1]))
-            counts = np.insert(counts, bad + 1, counts[bad])
-            depth = np.insert(depth, bad + 1, depth[bad])
-            continue
-        states.extend(y[ends])
-        i = j
-    return np.asarray(states)[np.searchsorted(nodes, t_out), :m]
