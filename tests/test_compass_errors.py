@@ -21,6 +21,7 @@ from gyrodyn.analysis.compass_errors import (
     damping_factor,
     damping_ratio,
     latitude_corrector_residual_rad,
+    linear_settle_time_s,
     natural_period_s,
     schuler_period_s,
     settle_time_s,
@@ -160,6 +161,22 @@ def test_settle_time_closed_form_against_the_response(zeta):
     assert t[k] <= closed <= t[k + 1]  # the last exit, on a grid of 1/4000 of it
     assert settle_time_s(w0, zeta, 0.2 * band, band) == 0.0
     assert settle_time_s(w0, 0.0, x0, band) == math.inf
+
+
+@pytest.mark.parametrize("zeta", [0.1, 0.24, 0.7, 2.0])
+def test_modal_settle_time_is_the_second_order_rule_for_a_second_order_swing(zeta):
+    """x'' + 2 zeta w0 x' + w0^2 x = 0 from (x0, 0): the modal solution of the 2x2 system
+    leaves the band when the closed form of the damped swing does (to 1e-6 s)."""
+    w0 = 2 * math.pi / schuler_period_s()
+    x0, band = math.radians(10.0), math.radians(0.7)
+    A = np.array([[0.0, 1.0], [-(w0**2), -2 * zeta * w0]])
+    modal = linear_settle_time_s(A, np.array([x0, 0.0]), np.array([1.0, 0.0]), band)
+    assert modal == pytest.approx(settle_time_s(w0, zeta, x0, band), abs=1e-6)
+    assert linear_settle_time_s(A, np.array([0.2 * band, 0.0]), np.array([1.0, 0.0]), band) == 0
+    undamped = np.array([[0.0, 1.0], [-(w0**2), 0.0]])
+    assert linear_settle_time_s(undamped, np.array([x0, 0.0]), np.array([1.0, 0.0]), band) == (
+        math.inf
+    )
 
 
 # ------------------------------------------------------------------------ compass_errors

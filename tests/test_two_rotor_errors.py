@@ -130,17 +130,14 @@ def test_ballistic_throw_against_the_simulation(case, request):
 
 
 def test_settle_time_against_the_simulation(damped_turn):
-    """The rule (a second-order swing from 10 deg with sigma and omega_d of the swing's
-    eigenvalue) leaves out the oil's real mode, which raises the swing's amplitude (1.33 times
-    the offset for the default damper): the simulated compass settles later, by at most the
-    half damped period on which the exit may fall plus ``ln(1.5) / sigma`` for the amplitude
-    (1.23 h; measured 0.63 h: 2.84 h closed, 3.47 h simulated)."""
+    """The settle time of the modal solution exp(A t) y0 (every mode: the swing and the oil's
+    own real mode) against the simulated run's last exit from the band, which is read by
+    linear interpolation between samples: they agree to a sample's spacing, the run's
+    ``(1.5 t + T_d) / 8000`` (measured: 3.46514 h both, to 3e-6 h)."""
     closed, sim = damped_turn["settle_time_h"], damped_turn["simulated"]["settle_time_h"]
-    bound_h = (
-        damped_turn["damped_period_min"] / 2 + math.log(1.5) / _sigma_per_min(damped_turn)
-    ) / 60
     assert closed is not None and sim is not None
-    assert closed < sim < closed + bound_h
+    spacing_h = (1.5 * closed + damped_turn["damped_period_min"] / 60) / 8000
+    assert sim == pytest.approx(closed, abs=spacing_h)
 
 
 def test_the_undamped_compass(undamped):

@@ -76,6 +76,7 @@ __all__ = [
     "json_deg",
     "json_float",
     "latitude_corrector_residual_rad",
+    "linear_settle_time_s",
     "natural_period_s",
     "oscillation_acceleration_m_s2",
     "schuler_period_s",
@@ -315,6 +316,65 @@ def settle_time_s(
     while x(hi) > half:
         hi *= 2
     return brentq(lambda t: x(t) - half, 0.0, hi, xtol=1e-9)
+
+
+def linear_settle_time_s(
+    A: NDArray, y0: NDArray, weights: NDArray, band_rad: float = SETTLE_BAND_RAD
+) -> float:
+    """Time after which ``h(t) = w . exp(A t) y0`` stays within ``+-band/2`` (s): the settling
+    of a linear compass, every mode of it (a damper's own slow modes too), in closed form.
+
+    With the eigen-decomposition ``A = V diag(lambda) V^-1`` and ``c = V^-1 y0``,
+    ``h(t) = Re sum_i (w . V_i) c_i exp(lambda_i t)`` and ``|h(t)| <= E(t) = sum_i |w . V_i
+    c_i| exp(Re lambda_i t)``: the last exit from the band lies before ``E(t) = band/2``. It
+    is found on a grid of a fortieth of the fastest oscillation's period and refined by
+    Brent's method to 1e-9 s. ``inf`` if a mode does not decay, 0 inside the band.
+
+    Parameters
+    ----------
+    A : ndarray, shape (m, m)
+        The constant system matrix (1/s), diagonalizable (a critically damped mode, a double
+        eigenvalue, needs the second-order rule :func:`settle_time_s`).
+    y0 : ndarray, shape (m,)
+        The initial deviation from the settled state.
+    weights : ndarray, shape (m,)
+        The heading error's deviation as ``w . y``.
+    """
+    from scipy.optimize import brentq
+
+    half = 0.5 * band_rad
+    lam, V = np.linalg.eig(np.asarray(A, dtype=float))
+    amp = (np.asarray(weights, dtype=float) @ V) * np.linalg.solve(V, np.asarray(y0, float))
+    keep = np.abs(amp) > 1e-15 * max(np.max(np.abs(amp)), 1e-300)
+    lam, amp = lam[keep], amp[keep]
+
+    def h(t):
+        return float(np.real(np.sum(amp * np.exp(lam * t))))
+
+    if abs(h(0.0)) <= half and np.sum(np.abs(amp)) <= half:
+        return 0.0
+    if np.any(lam.real >= 0):
+        return math.inf
+
+    def envelope(t):
+        return float(np.sum(np.abs(amp) * np.exp(lam.real * t))) - half
+
+    t_env = 1.0
+    while envelope(t_env) > 0:
+        t_env *= 2.0
+    t_env = brentq(envelope, 0.0, t_env, xtol=1e-6)
+    fastest = np.max(np.abs(lam.imag)) if np.any(lam.imag != 0) else np.max(np.abs(lam.real))
+    n = int(min(max(40 * t_env * fastest / (2 * np.pi), 200), 2_000_000))
+    t = np.linspace(0.0, t_env, n + 1)
+    x = np.real(np.exp(np.outer(t, lam)) @ amp)
+    outside = np.nonzero(np.abs(x) > half)[0]
+    if outside.size == 0:
+        return 0.0
+    k = int(outside[-1])
+    if k == n:
+        return float(t_env)
+    sign = 1.0 if x[k] > 0 else -1.0
+    return brentq(lambda s: sign * h(s) - half, t[k], t[k + 1], xtol=1e-9)
 
 
 def oscillation_acceleration_m_s2(amplitude_rad: float, period_s: float, lever_arm_m: float):

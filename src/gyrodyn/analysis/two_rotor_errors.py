@@ -32,10 +32,11 @@ Closed forms (Koshlyakov 1959 and the damper of
   straight to its new settle point: the throw is the change of the speed error and the
   residual 0 (the first kind; the oil, driven by the accelerations, adds the damper's
   manoeuvre error, which the closed form leaves out).
-* Settle time from ``initial_error_rad`` into ``+-band/2``: the rule of
-  :func:`~gyrodyn.analysis.compass_errors.settle_time_s` for the second-order swing with
-  ``omega0 = |lambda|`` and ``zeta = sigma / |lambda|`` of the swing's eigenvalue; None
-  (never) without a damper.
+* Settle time from ``initial_error_rad`` into ``+-band/2``: the modal solution
+  ``exp(A t) y0`` of the damped straight-course equations, every mode of it (the swing and
+  the oil's own real mode, which raises the swing's amplitude),
+  :func:`~gyrodyn.analysis.compass_errors.linear_settle_time_s`; None (never) without a
+  damper.
 
 :func:`two_rotor_errors` evaluates them for a
 :class:`~gyrodyn.models.two_rotor_gyrocompass.heading_model.TwoRotorHeadingModel` at an
@@ -58,15 +59,18 @@ from gyrodyn.analysis.compass_errors import (
     change_leg,
     error_record,
     json_deg,
+    linear_settle_time_s,
     schuler_period_s,
-    settle_time_s,
     speed_error_first_order_rad,
     speed_error_rad,
     swing_from_turning_points,
 )
 from gyrodyn.errors import InputError
 from gyrodyn.models.heading import check_operating_point
-from gyrodyn.models.two_rotor_gyrocompass.damper import settled_deviation
+from gyrodyn.models.two_rotor_gyrocompass.damper import (
+    settled_deviation,
+    straight_course_coefficients,
+)
 from gyrodyn.models.two_rotor_gyrocompass.heading_model import TwoRotorHeadingModel
 from gyrodyn.scenarios.ship import Maneuver
 from gyrodyn.scenarios.space import MAX_VOYAGE_S
@@ -190,11 +194,16 @@ def two_rotor_errors(
     t_natural = float(swing.natural_period_s)
     damped = model.damper is not None and float(model.damper.moment_ratio) != 0.0
     if damped:
-        root = complex(swing.swing_per_s)
         t_damped = float(swing.damped_period_s)
         factor = float(swing.damping_factor)
-        t_settle = settle_time_s(abs(root), -root.real / abs(root), initial_error_rad,
-                                 settle_band_rad)  # fmt: skip
+        c = straight_course_coefficients(model.compass, model.damper, latitude_rad,
+                                         speed_m_s, course_rad)  # fmt: skip
+        scale = c.state_scaling(0.0)
+        y0 = np.zeros(scale.shape)
+        y0[0] = initial_error_rad * scale[0]  # alpha(0) off the settled state
+        weights = np.zeros(scale.shape)
+        weights[0] = 1.0 / scale[0]
+        t_settle = linear_settle_time_s(c.matrix(0.0), y0, weights, settle_band_rad)
     else:  # the 4 x 4 block's swing: neutral, the factor 1, never settles
         t_damped, factor, t_settle = t_natural, 1.0, math.inf
     damping_error = None

@@ -131,6 +131,7 @@ __all__ = [
     "schuler_damper_cubic",
     "schuler_damper_roots",
     "settled_deviation",
+    "straight_course_coefficients",
     "straight_course_matrix",
     "straight_course_swing",
 ]
@@ -464,14 +465,16 @@ def _check_latitude(latitude_rad: ArrayLike) -> None:
         )
 
 
-def _straight(
+def straight_course_coefficients(
     compass: TwoRotorGyrocompass,
     damper: OilDamper,
     latitude_rad: ArrayLike,
     speed_m_s: ArrayLike,
     course_rad: ArrayLike,
 ) -> DampedTwoRotorCoefficients:
-    """The damped coefficients of (1.2) on a straight course at constant speed."""
+    """The damped coefficients of (1.2) on a straight course at constant speed (constant in
+    time: ``matrix(0.0)``, ``forcing(0.0)``, ``state_scaling(0.0)``); arguments as
+    :func:`straight_course_matrix`."""
     _check_latitude(latitude_rad)
     motion = Maneuver.constant(latitude_rad, speed_m_s, course_rad, compass.earth)
     return _damped(compass, damper, motion, "full", False, stacklevel=4)
@@ -501,7 +504,7 @@ def straight_course_matrix(
     InputError
         A latitude of +-90 deg, a ship too fast for the compass (cos(eps0) of (1.1) >= 1).
     """
-    c = _straight(compass, damper, latitude_rad, speed_m_s, course_rad)
+    c = straight_course_coefficients(compass, damper, latitude_rad, speed_m_s, course_rad)
     return c.matrix(0.0), c.forcing(0.0)
 
 
@@ -523,7 +526,7 @@ def settled_deviation(
     compass, damper, latitude_rad, speed_m_s, course_rad
         As :func:`straight_course_matrix`.
     """
-    c = _straight(compass, damper, latitude_rad, speed_m_s, course_rad)
+    c = straight_course_coefficients(compass, damper, latitude_rad, speed_m_s, course_rad)
     x = np.linalg.solve(c.matrix(0.0), -c.forcing(0.0)[..., None])[..., 0]
     return x / c.state_scaling(0.0)
 
@@ -618,7 +621,7 @@ def straight_course_swing(
     DampedSwing
         Damped and natural period, decay rate, damping factor.
     """
-    c = _straight(compass, damper, latitude_rad, speed_m_s, course_rad)
+    c = straight_course_coefficients(compass, damper, latitude_rad, speed_m_s, course_rad)
     e = compass.earth
     weights = energy_weights(
         c.base.latitude0_rad, e.rate_rad_s, e.schuler_frequency_sq, c.base.p2(0.0)
